@@ -1,0 +1,1 @@
+"""Ready-made domains: environments and hierarchies to run, learn and compare."""

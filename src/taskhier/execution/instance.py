@@ -1,0 +1,407 @@
+"""Module instances: one per invocation path, each with its own runtime state.
+
+The instance tree is unrolled from the hierarchy once, when an engine is built; every tick
+only touches the instances that are sensed or active.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Mapping
+from typing import TYPE_CHECKING, Any
+
+from taskhier.core.actions import NULL, Action, Concurrent, Invoke, Null, Primitive, Sequential
+from taskhier.core.errors import ExecutionError
+from taskhier.core.exits import Exit
+from taskhier.core.module import Module
+from taskhier.execution.plans import (
+    RUNNING,
+    SKIPPED,
+    STOPPED,
+    ConcurrentPlan,
+    InvokePlan,
+    NullPlan,
+    Plan,
+    PrimitivePlan,
+    SequentialPlan,
+)
+
+if TYPE_CHECKING:
+    from taskhier.core.hierarchy import Hierarchy
+    from taskhier.execution.engine import Engine
+
+STARTED = "started"
+ACTIVE = "running"
+WAITING = "waiting"
+EXITED = "exited"
+INTERRUPTED = "interrupted"
+
+_NEVER = -1
+
+
+class Instance:
+    """The running copy of a module at one path (e.g. ``House/X``).
+
+    Public, read-only for users: `path`, `module`, `state`, `block`, `memory`, `active`,
+    `call` (the current invocation), `action` (the running action) and `children`.
+    """
+
+    __slots__ = (
+        "active",
+        "block",
+        "call",
+        "children",
+        "decide",
+        "engine",
+        "exit_found",
+        "exiting",
+        "exits",
+        "fresh",
+        "lingering",
+        "memory",
+        "module",
+        "name",
+        "observe",
+        "parent",
+        "partition",
+        "path",
+        "plans",
+        "running",
+        "sensed",
+        "sources",
+        "state",
+        "uses_memory",
+    )
+
+    def __init__(
+        self,
+        engine: Engine,
+        hierarchy: Hierarchy,
+        module: Module,
+        name: str,
+        parent: Instance | None,
+    ) -> None:
+        self.engine = engine
+        self.module = module
+        self.name = name
+        self.parent = parent
+        self.path = name if parent is None else f"{parent.path}/{name}"
+        self.children: dict[str, Instance] = {
+            child_name: Instance(engine, hierarchy, child, child_name, self)
+            for child_name, child in hierarchy.children(module).items()
+        }
+        self.sources: tuple[str | Instance, ...] = tuple(
+            self.children[i.name] if isinstance(i, Module) else self.children.get(i, i)
+            for i in module.inputs
+        )
+        self.observe = module.observe
+        self.partition = module.partition
+        self.uses_memory = module.memory is not None
+        self.memory: Any = module.memory() if module.memory is not None else None
+        self.plans: dict[Action, Plan] = {}
+        for action in (*module.actions, *(e.action for e in module.exits if e.action)):
+            self._plan_for(action)
+        self.decide = self._make_decide()
+        self.state: Any = None
+        self.block: Any = None
+        self.sensed = _NEVER
+        self.exits: tuple[Exit, ...] = ()
+        self.exit_found: Exit | None = None
+        self.call: Invoke | None = None
+        self.running: Plan | None = None
+        self.lingering: Plan | None = None
+        self.exiting = False
+        self.fresh = False
+        self.active = False
+
+    # ----------------------------------------------------------------- building
+    def _plan_for(self, action: Action) -> Plan:
+        plan = self.plans.get(action)
+        if plan is not None:
+            return plan
+        if isinstance(action, Primitive):
+            plan = PrimitivePlan(self, action, action.effector, action.value)
+        elif isinstance(action, Null):
+            plan = NullPlan(self, action)
+        elif isinstance(action, Invoke):
+            plan = InvokePlan(self, action, self.children[action.instance])
+        elif isinstance(action, Sequential):
+            kids = [self.children[p.instance] for p in action.parts]
+            plan = SequentialPlan(
+                self, action, kids, action.parts, action.last_parts, action.choose
+            )
+        elif isinstance(action, Concurrent):
+            invokes = action.invokes()
+            leaves = [self._plan_for(p) for p in action.parts if not isinstance(p, Invoke)]
+            plan = ConcurrentPlan(
+                self,
+                action,
+                [self.children[p.instance] for p in invokes],
+                invokes,
+                leaves,
+                action.scheme,
+            )
+        else:
+            raise TypeError(f"{self.path}: unknown action kind {action!r}")
+        self.plans[action] = plan
+        return plan
+
+    def _make_decide(self) -> Callable[[], Plan]:
+        module = self.module
+        policy = module.policy
+        plans = self.plans
+        if policy is None:
+            only = (
+                plans[module.actions[0]]
+                if module.actions
+                else plans.setdefault(NULL, NullPlan(self, NULL))
+            )
+            return lambda: only
+        if isinstance(policy, Mapping):
+            table = policy
+
+            def from_table() -> Plan:
+                try:
+                    return plans[table[self.state]]
+                except KeyError:
+                    raise ExecutionError(
+                        f"{self.path}: policy table has no action for state {self.state!r}"
+                    ) from None
+
+            return from_table
+        available = module.available
+        with_call = module.policy_takes_invocation
+
+        def from_policy() -> Plan:
+            state = self.state
+            action = policy(state, self.call) if with_call else policy(state)
+            plan = plans.get(action)
+            if plan is None:
+                raise ExecutionError(
+                    f"{self.path}: policy chose {action!r} in state {state!r}, which is not one "
+                    f"of the actions module {module.name!r} declares"
+                )
+            if available is not None and action not in available(state):
+                raise ExecutionError(
+                    f"{self.path}: policy chose {action.name} in state {state!r}, but it is "
+                    "not available there"
+                )
+            return plan
+
+        return from_policy
+
+    # ----------------------------------------------------------------- sensing
+    def sense(self) -> None:
+        """Determine state, block and the exit that holds, once per tick (lazy, memoised)."""
+        engine = self.engine
+        tick = engine.tick_no
+        self.sensed = tick
+        values = []
+        for source in self.sources:
+            if source.__class__ is str:
+                try:
+                    values.append(engine.sensors[source])  # type: ignore[index]
+                except KeyError:
+                    raise ExecutionError(
+                        f"{self.path}: reads sensor {source!r}, which the environment did "
+                        f"not provide in tick {tick} (got: {sorted(engine.sensors)})"
+                    ) from None
+            else:
+                if source.sensed != tick:  # type: ignore[union-attr]
+                    source.sense()  # type: ignore[union-attr]
+                values.append(source.block)  # type: ignore[union-attr]
+        observe = self.observe
+        if observe is None:
+            state = values[0] if len(values) == 1 else (tuple(values) if values else None)
+        elif self.uses_memory:
+            state = observe(self.memory, *values)
+        else:
+            state = observe(*values)
+        self.state = state
+        partition = self.partition
+        self.block = state if partition is None else partition(state)
+        found = None
+        for ex in self.exits:
+            if ex.test(state):
+                found = ex
+                break
+        self.exit_found = found
+
+    def pending_exit(self) -> Exit | None:
+        """The exit that holds in this tick's state, if any (senses if needed)."""
+        if self.sensed != self.engine.tick_no:
+            self.sense()
+        return self.exit_found
+
+    # ----------------------------------------------------------------- control
+    def start(self, call: Invoke) -> None:
+        """Begin an invocation: the goal joins the module's exits until it ends."""
+        if self.active:
+            self.interrupt()
+        self.call = call
+        goal = call.goal
+        exits = self.module.exits
+        if goal is not None:
+            exits = (*exits, goal)
+            if goal.action is not None:
+                self._plan_for(goal.action)
+        self.exits = exits
+        self.running = None
+        self.lingering = None
+        self.exiting = False
+        self.fresh = True
+        self.active = True
+        if self.module.on_start is not None:
+            self.module.on_start(self)
+        if self.sensed == self.engine.tick_no:
+            found = None
+            for ex in exits:
+                if ex.test(self.state):
+                    found = ex
+                    break
+            self.exit_found = found
+
+    def run(self) -> int:
+        """One tick of this instance: check exits, decide (per mode), step the action."""
+        engine = self.engine
+        if self.sensed != engine.tick_no:
+            self.sense()
+        trace = engine.raw
+        slot = -1
+        if trace is not None:
+            slot = len(trace)
+            trace.append(None)
+        status = STARTED if self.fresh else ACTIVE
+        self.fresh = False
+        found = self.exit_found
+        plan = self.running
+        if found is not None and (
+            plan is None or engine.polling or found.action is None or plan.action is found.action
+        ):
+            if found.action is None:
+                self._finish()
+                if slot >= 0:
+                    trace[slot] = (self, self.state, self.block, None, EXITED)  # type: ignore[index]
+                return SKIPPED
+            chosen = self.plans[found.action]
+            self.exiting = True
+        elif plan is None or engine.polling:
+            chosen = self.decide()
+            if chosen is not plan:
+                self.exiting = False
+        else:
+            chosen = plan
+        for _ in range(engine.max_redecisions):
+            if chosen is not plan:
+                self._switch(chosen)
+            outcome = chosen.step()
+            if outcome == RUNNING:
+                if slot >= 0:
+                    trace[slot] = (self, self.state, self.block, chosen.action, status)  # type: ignore[index]
+                return RUNNING
+            self.running = plan = None
+            for kid in chosen.children():
+                if kid.active:
+                    self.lingering = chosen
+                    break
+            if self.exiting and outcome != STOPPED:
+                self._finish()
+                if slot >= 0:
+                    trace[slot] = (self, self.state, self.block, chosen.action, EXITED)  # type: ignore[index]
+                return outcome
+            if outcome != SKIPPED:
+                if slot >= 0:
+                    trace[slot] = (self, self.state, self.block, chosen.action, status)  # type: ignore[index]
+                return RUNNING
+            chosen = self.decide()
+            self.exiting = False
+        raise ExecutionError(
+            f"{self.path}: in state {self.state!r} the policy kept choosing actions that end "
+            f"at once ({engine.max_redecisions} times in tick {engine.tick_no}); the last was "
+            f"{chosen.action.name}"
+        )
+
+    def _switch(self, plan: Plan) -> None:
+        old = self.running
+        if old is not None:
+            old.interrupt()
+        self.running = plan
+        plan.start()
+        lingering = self.lingering
+        if lingering is not None:
+            self.lingering = None
+            keep = plan.children()
+            for kid in lingering.children():
+                if kid.active and kid not in keep:
+                    kid.interrupt()
+
+    def wait(self) -> None:
+        """Run Null this tick because the parent's ALL scheme waits for siblings."""
+        if self.running is not None:
+            self.running.interrupt()
+            self.running = None
+        self.fresh = False
+        trace = self.engine.raw
+        if trace is not None:
+            trace.append((self, self.state, self.block, NULL, WAITING))
+
+    def interrupt(self) -> None:
+        """Stop this instance and its running subtree, notifying each instance stopped."""
+        if not self.active:
+            return
+        if self.running is not None:
+            self.running.interrupt()
+            self.running = None
+        self._drop_lingering()
+        self.active = False
+        engine = self.engine
+        engine.interruptions += 1
+        if engine.raw is not None:
+            engine.raw.append((self, self.state, self.block, None, INTERRUPTED))
+        if self.module.on_interrupt is not None:
+            self.module.on_interrupt(self)
+        for listener in engine.interrupt_listeners:
+            listener(self)
+
+    def _finish(self) -> None:
+        if self.running is not None:
+            self.running.interrupt()
+            self.running = None
+        self._drop_lingering()
+        self.active = False
+
+    def _drop_lingering(self) -> None:
+        lingering = self.lingering
+        if lingering is not None:
+            self.lingering = None
+            for kid in lingering.children():
+                kid.interrupt()
+
+    # ----------------------------------------------------------------- inspection
+    @property
+    def action(self) -> Action | None:
+        """The action this instance is running, if any."""
+        return None if self.running is None else self.running.action
+
+    def walk(self) -> list[Instance]:
+        """This instance and all below it, depth first."""
+        out = [self]
+        for child in self.children.values():
+            out.extend(child.walk())
+        return out
+
+    def reset(self) -> None:
+        """Forget all runtime state (a fresh episode); memory is rebuilt by its factory."""
+        factory = self.module.memory
+        self.memory = factory() if factory is not None else None
+        self.state = self.block = None
+        self.sensed = _NEVER
+        self.exits = ()
+        self.exit_found = None
+        self.call = None
+        self.running = self.lingering = None
+        self.exiting = self.fresh = self.active = False
+        for child in self.children.values():
+            child.reset()
+
+    def __repr__(self) -> str:
+        return f"<Instance {self.path} state={self.state!r}>"

@@ -1,0 +1,1 @@
+"""Pictures of hierarchies and execution trees: terminal trees and Graphviz DOT."""
