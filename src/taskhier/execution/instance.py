@@ -84,7 +84,7 @@ class Instance:
         self.module = module
         self.name = name
         self.parent = parent
-        self.path = name if parent is None else f"{parent.path}/{name}"
+        self.path: str = name if parent is None else f"{parent.path}/{name}"
         self.children: dict[str, Instance] = {
             child_name: Instance(engine, hierarchy, child, child_name, self)
             for child_name, child in hierarchy.children(module).items()
@@ -197,18 +197,18 @@ class Instance:
         self.sensed = tick
         values = []
         for source in self.sources:
-            if source.__class__ is str:
+            if isinstance(source, str):
                 try:
-                    values.append(engine.sensors[source])  # type: ignore[index]
+                    values.append(engine.sensors[source])
                 except KeyError:
                     raise ExecutionError(
                         f"{self.path}: reads sensor {source!r}, which the environment did "
                         f"not provide in tick {tick} (got: {sorted(engine.sensors)})"
                     ) from None
             else:
-                if source.sensed != tick:  # type: ignore[union-attr]
-                    source.sense()  # type: ignore[union-attr]
-                values.append(source.block)  # type: ignore[union-attr]
+                if source.sensed != tick:
+                    source.sense()
+                values.append(source.block)
         observe = self.observe
         if observe is None:
             state = values[0] if len(values) == 1 else (tuple(values) if values else None)

@@ -63,7 +63,7 @@ class FourRoomEnv(gym.Env[np.ndarray, np.ndarray]):
     truncates an episode. Reset options: ``{"start": (x, y)}``.
     """
 
-    metadata = {"render_modes": ["ansi"]}
+    metadata = {"render_modes": ["ansi"]}  # noqa: RUF012 (Gymnasium declares it so)
 
     def __init__(
         self,
