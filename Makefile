@@ -15,7 +15,10 @@ $(STAMP): pyproject.toml
 install: $(STAMP)
 
 run: $(STAMP)
-	$(BIN)/taskhier fourroom --start 9 0 --perturb 0.05 --seed 3 --every 4
+	@echo "== polling: the robot is teleported after step 2 and still gets out =="
+	$(BIN)/taskhier fourroom --start 0 5 --teleport 2 7 3 --every 2
+	@echo "== hierarchical: the same teleport leaves the running children locked in =="
+	$(BIN)/taskhier fourroom --start 0 5 --teleport 2 7 3 --mode hierarchical --max-steps 40 --every 20
 
 lint: $(STAMP)
 	$(BIN)/ruff check src tests benchmarks
