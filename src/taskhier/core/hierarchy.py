@@ -16,7 +16,9 @@ class Hierarchy:
     Building it checks the whole definition and raises `HierarchyError` naming the modules at
     fault: a cycle, an unknown child, two definitions with one name, an exit whose arity does
     not match its action, concurrent branches sharing an effector, an unprovided input, or a
-    policy that cannot choose.
+    policy that cannot choose. `modules` lists definitions that are invoked by name only.
+    With `allow_shared_effectors` concurrent branches may share an effector as long as they
+    never command it in the same tick; the engine then catches a clash at run time.
     """
 
     def __init__(
@@ -25,6 +27,7 @@ class Hierarchy:
         *,
         sensors: Iterable[str] = (),
         modules: Iterable[Module] = (),
+        allow_shared_effectors: bool = False,
     ) -> None:
         self.root = root
         self.sensors = frozenset(sensors)
@@ -36,8 +39,9 @@ class Hierarchy:
         for m in self.modules.values():
             self._check_module(m)
         self._effectors: dict[str, frozenset[str]] = {}
-        for m in self.modules.values():
-            self._check_concurrent_effectors(m)
+        if not allow_shared_effectors:
+            for m in self.modules.values():
+                self._check_concurrent_effectors(m)
 
     # ----------------------------------------------------------------- resolution
     def resolve(self, invoke: Invoke) -> Module:

@@ -234,7 +234,11 @@ class Instance:
 
     # ----------------------------------------------------------------- control
     def start(self, call: Invoke) -> None:
-        """Begin an invocation: the goal joins the module's exits until it ends."""
+        """Begin an invocation: the goal joins the module's exits until it ends.
+
+        `on_start` may reset memory the state depends on; an instance already sensed this
+        tick is then sensed again so that its state reflects the new invocation.
+        """
         if self.active:
             self.interrupt()
         self.call = call
@@ -252,7 +256,9 @@ class Instance:
         self.active = True
         if self.module.on_start is not None:
             self.module.on_start(self)
-        if self.sensed == self.engine.tick_no:
+            if self.sensed == self.engine.tick_no:
+                self.sense()
+        elif self.sensed == self.engine.tick_no:
             found = None
             for ex in exits:
                 if ex.test(self.state):
