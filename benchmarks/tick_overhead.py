@@ -42,10 +42,10 @@ import sys
 import time
 from collections.abc import Callable, Iterable
 from dataclasses import dataclass, field
+from importlib import metadata
 from pathlib import Path
 from typing import Any
 
-import py_trees
 from py_trees.behaviour import Behaviour
 from py_trees.common import ParallelPolicy, Status
 from py_trees.composites import Parallel, Selector, Sequence
@@ -356,7 +356,7 @@ def make_grid_shape(key: str, grid: Grid) -> Shape:
         f"{grid.sequences} sequences (condition, running action)",
         h,
         sensors,
-        grid_py_trees,
+        lambda board: grid_py_trees(grid, board),
         grid_plain(grid),
         {"nodes": grid.nodes, "selectors": grid.selectors, "sequences": grid.sequences},
     )
@@ -369,7 +369,7 @@ def make_fourroom_shape(key: str) -> Shape:
         f"four-room house (House → X ⊗ Y) at constant cell {FOURROOM_CELL}",
         h,
         dict(FOURROOM_CELL),
-        lambda board: fourroom_py_trees(board),
+        fourroom_py_trees,
         fourroom_plain(),
         {"cell": dict(FOURROOM_CELL)},
     )
@@ -403,7 +403,7 @@ def finish_shape(
         Contender("py_trees", py_trees_tick(root, board), ticked, "node ticked"),
         Contender("plain", plain),
     ]
-    return Shape(key, title, sensors, h, contenders, info, {"plain": engine, "trace": traced})
+    return Shape(key, title, sensors, h, contenders, info, {"engine": engine, "trace": traced})
 
 
 # --------------------------------------------------------------------------- agreement
@@ -525,7 +525,7 @@ def machine_info() -> dict[str, Any]:
         "machine": platform.machine(),
         "processor": platform.processor() or None,
         "cpu_count": os.cpu_count(),
-        "py_trees": py_trees.__version__,
+        "py_trees": metadata.version("py_trees"),
         "taskhier": taskhier.__version__,
     }
     if hasattr(os, "sched_getaffinity"):
@@ -690,7 +690,7 @@ def main(argv: list[str] | None = None) -> int:
     warm_s = 0.02 if args.quick else 0.2
 
     checks = [
-        f"grid variants agree ({check_grid_variants(Grid(3, 3)) + check_grid_variants(Grid(5, 6))})",
+        f"grid variants agree ({sum(check_grid_variants(g) for g in (Grid(3, 3), Grid(5, 6)))})",
         f"four-room moving cells agree ({check_fourroom_cells()})",
     ]
     shapes = [

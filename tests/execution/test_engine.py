@@ -1,0 +1,81 @@
+"""Engine-level behaviour: sensors, termination of the root, clocks, determinism."""
+
+import json
+from pathlib import Path
+
+import pytest
+
+from taskhier import (
+    NULL,
+    Engine,
+    ExecutionError,
+    Exit,
+    Hierarchy,
+    ManualClock,
+    Module,
+    Primitive,
+    StepClock,
+    TraceWriter,
+)
+from taskhier.domains.fourroom.run import run_episode
+
+
+def test_a_missing_sensor_names_the_reader() -> None:
+    root = Module("Root", inputs=("sonar",), actions=(Primitive("a", 1),))
+    engine = Engine(Hierarchy(root, sensors=["sonar"]))
+    with pytest.raises(ExecutionError, match="Root: reads sensor 'sonar'.*got: \\['lidar'\\]"):
+        engine.tick({"lidar": 1})
+
+
+def test_the_engine_stops_when_the_root_exits() -> None:
+    root = Module("Root", inputs=("done",), actions=(Primitive("a", 1),), exits=(Exit(True),))
+    engine = Engine(Hierarchy(root, sensors=["done"]))
+    assert engine.tick({"done": False}) == {"a": 1}
+    assert engine.tick({"done": True}) == {}
+    assert engine.done
+    with pytest.raises(ExecutionError, match="has exited; call reset"):
+        engine.tick({"done": False})
+    engine.reset()
+    assert engine.tick({"done": False}) == {"a": 1}
+
+
+def test_step_clock_times_ticks_deterministically() -> None:
+    engine = Engine(Hierarchy(Module("Root", actions=(NULL,))), clock=StepClock(0.5), trace=True)
+    engine.tick({})
+    engine.tick({})
+    assert engine.time == 1.0 and engine.record().time == 1.0
+    with pytest.raises(ValueError, match="positive"):
+        StepClock(0)
+
+
+def test_manual_clock_is_read_once_per_tick() -> None:
+    clock = ManualClock(start=10.0)
+    engine = Engine(Hierarchy(Module("Root", actions=(NULL,))), clock=clock)
+    engine.tick({})
+    clock.advance(0.25)
+    engine.tick({})
+    assert engine.time == 10.25
+
+
+def test_record_needs_tracing() -> None:
+    engine = Engine(Hierarchy(Module("Root", actions=(NULL,))))
+    engine.tick({})
+    with pytest.raises(ExecutionError, match="trace=True"):
+        engine.record()
+
+
+def trace_of(seed: int, path: Path) -> str:
+    with TraceWriter(path) as writer:
+        run_episode((9, 0), perturb=0.2, seed=seed, max_steps=80,
+                    on_tick=lambda record, env: writer.write(record))
+    return path.read_text()
+
+
+def test_same_seed_gives_an_identical_json_lines_trace(tmp_path: Path) -> None:
+    first = trace_of(7, tmp_path / "a.jsonl")
+    second = trace_of(7, tmp_path / "b.jsonl")
+    other = trace_of(8, tmp_path / "c.jsonl")
+    assert first == second
+    assert first != other
+    lines = first.splitlines()
+    assert json.loads(lines[0])["nodes"][0]["path"] == "House"
