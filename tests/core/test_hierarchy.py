@@ -85,15 +85,20 @@ def test_an_unprovided_input_is_named() -> None:
 
 
 def test_two_definitions_with_one_name_are_rejected() -> None:
-    root = Module("Root", actions=(Concurrent(leaf("A", "a"), Invoke(leaf("A", "b"), instance="a2")),))
+    root = Module(
+        "Root", actions=(Concurrent(leaf("A", "a"), Invoke(leaf("A", "b"), instance="a2")),)
+    )
     with pytest.raises(HierarchyError, match="both named 'A'"):
         Hierarchy(root)
 
 
 def test_one_instance_name_for_two_children_is_rejected() -> None:
     a, b = leaf("A", "a"), leaf("B", "b")
-    root = Module("Root", actions=(Invoke(a, instance="kid"), Invoke(b, instance="kid")),
-                  policy=lambda s: None)
+    root = Module(
+        "Root",
+        actions=(Invoke(a, instance="kid"), Invoke(b, instance="kid")),
+        policy=lambda s: None,
+    )
     with pytest.raises(HierarchyError, match="two different children 'A' and 'B'"):
         Hierarchy(root)
 

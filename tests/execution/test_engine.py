@@ -66,8 +66,13 @@ def test_record_needs_tracing() -> None:
 
 def trace_of(seed: int, path: Path) -> str:
     with TraceWriter(path) as writer:
-        run_episode((9, 0), perturb=0.2, seed=seed, max_steps=80,
-                    on_tick=lambda record, env: writer.write(record))
+        run_episode(
+            (9, 0),
+            perturb=0.2,
+            seed=seed,
+            max_steps=80,
+            on_tick=lambda record, env: writer.write(record),
+        )
     return path.read_text()
 
 

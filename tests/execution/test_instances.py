@@ -27,20 +27,26 @@ def test_two_leaves_on_one_effector_in_one_tick_name_both_paths() -> None:
     wheel = odometer()
     left = Module("Left", actions=(Invoke(wheel),))
     right = Module("Right", actions=(Invoke(wheel),))
-    per_robot = Module("Robot", actions=(Concurrent(left, right),),)
+    per_robot = Module(
+        "Robot",
+        actions=(Concurrent(left, right),),
+    )
     with pytest.raises(Exception, match="effector 'log'"):
         Hierarchy(per_robot, sensors=["speed"])
     engine = Engine(Hierarchy(per_robot, sensors=["speed"], allow_shared_effectors=True))
-    with pytest.raises(Exception, match="commanded twice in tick 1: by Robot/Left/Odometer "
-                       "and by Robot/Right/Odometer"):
+    with pytest.raises(
+        Exception,
+        match="commanded twice in tick 1: by Robot/Left/Odometer and by Robot/Right/Odometer",
+    ):
         engine.tick({"speed": 2})
 
 
 def test_instances_under_different_paths_do_not_share_memory() -> None:
     meter = odometer()
     pick_a, pick_b = Invoke(meter, instance="a"), Invoke(meter, instance="b")
-    root = Module("Root", inputs=("which",), actions=(pick_a, pick_b),
-                  policy={"a": pick_a, "b": pick_b})
+    root = Module(
+        "Root", inputs=("which",), actions=(pick_a, pick_b), policy={"a": pick_a, "b": pick_b}
+    )
     engine = Engine(Hierarchy(root, sensors=["speed", "which"]))
     for which, speed in [("a", 1), ("a", 1), ("b", 10), ("a", 1)]:
         engine.tick({"which": which, "speed": speed})
@@ -59,8 +65,13 @@ def test_definitions_are_reusable_across_robots() -> None:
     team = Module("Team", actions=(Concurrent(first, second),))
     engine = Engine(Hierarchy(team, sensors=["speed"], allow_shared_effectors=True))
     paths = [inst.path for inst in engine.instances]
-    assert paths == ["Team", "Team/Robot1", "Team/Robot1/Odometer", "Team/Robot2",
-                     "Team/Robot2/Odometer"]
+    assert paths == [
+        "Team",
+        "Team/Robot1",
+        "Team/Robot1/Odometer",
+        "Team/Robot2",
+        "Team/Robot2/Odometer",
+    ]
 
 
 def test_an_unknown_path_lists_the_known_ones() -> None:

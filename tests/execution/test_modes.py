@@ -49,8 +49,9 @@ def test_an_ancestor_whose_exit_holds_terminates_its_whole_subtree() -> None:
     leaf = elapsed_counter("Leaf", "motor")
     mid = Module("Mid", inputs=("abort",), actions=(Invoke(leaf),), exits=(Exit(True),))
     to_mid, to_stop = Invoke(mid), Invoke(Module("Stop", actions=(NULL,)))
-    root = Module("Root", inputs=("abort",), actions=(to_mid, to_stop),
-                  policy={False: to_mid, True: to_stop})
+    root = Module(
+        "Root", inputs=("abort",), actions=(to_mid, to_stop), policy={False: to_mid, True: to_stop}
+    )
     for mode in ("hierarchical", "polling"):
         seen.clear()
         engine = Engine(Hierarchy(root, sensors=["t", "abort"]), mode=mode, trace=True)
@@ -73,8 +74,12 @@ def test_every_interrupted_instance_is_notified_deepest_first() -> None:
     mid = Module("Mid", actions=(Invoke(leaf),))
     other = elapsed_counter("Other", "other")
     to_mid, to_other = Invoke(mid), Invoke(other)
-    root = Module("Root", inputs=("pick",), actions=(to_mid, to_other),
-                  policy={"mid": to_mid, "other": to_other})
+    root = Module(
+        "Root",
+        inputs=("pick",),
+        actions=(to_mid, to_other),
+        policy={"mid": to_mid, "other": to_other},
+    )
     engine = Engine(Hierarchy(root, sensors=["t", "pick"]), mode="polling", trace=True)
     engine.on_interrupt(seen.append)
     run(engine, 2, pick="mid")

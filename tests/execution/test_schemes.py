@@ -14,7 +14,9 @@ B_FIN = Primitive("b", "fin", name="b=fin")
 def engine_for(scheme: Scheme) -> Engine:
     a = elapsed_counter("A", "a")
     b = elapsed_counter("B", "b")
-    both = Concurrent(a, b, scheme=scheme, exit=((lambda s: s >= 1, A_FIN), (lambda s: s >= 3, B_FIN)))
+    both = Concurrent(
+        a, b, scheme=scheme, exit=((lambda s: s >= 1, A_FIN), (lambda s: s >= 3, B_FIN))
+    )
     parent = Module("P", actions=(both,))
     return Engine(Hierarchy(parent, sensors=["t"]), trace=True)
 
@@ -74,7 +76,9 @@ def test_the_three_schemes_give_three_different_traces() -> None:
 def test_a_module_exit_on_a_concurrent_action_needs_its_whole_exit_tuple() -> None:
     a = elapsed_counter("A", "a")
     b = elapsed_counter("B", "b")
-    both = Concurrent(a, b, scheme=Scheme.ANY, exit=((lambda s: s >= 1, A_FIN), (lambda s: s >= 3, B_FIN)))
+    both = Concurrent(
+        a, b, scheme=Scheme.ANY, exit=((lambda s: s >= 1, A_FIN), (lambda s: s >= 3, B_FIN))
+    )
     parent = Module("P", actions=(both,), exits=(Exit(None, both),))
     engine = Engine(Hierarchy(parent, sensors=["t"]), trace=True)
     run(engine, 4)

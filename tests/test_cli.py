@@ -1,0 +1,75 @@
+"""The command line, run in-process and as `python -m taskhier`."""
+
+import json
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+from taskhier.cli import main
+
+
+def test_fourroom_json_summary(capsys: pytest.CaptureFixture[str]) -> None:
+    assert main(["fourroom", "--start", "9", "0", "--json"]) == 0
+    data = json.loads(capsys.readouterr().out)
+    assert data["escaped"] is True and data["steps"] == 11
+    assert data["mode"] == "polling" and data["interruptions"] == 0
+
+
+def test_fourroom_shows_lock_in(capsys: pytest.CaptureFixture[str]) -> None:
+    args = [
+        "fourroom",
+        "--start",
+        "0",
+        "5",
+        "--mode",
+        "hierarchical",
+        "--teleport",
+        "2",
+        "7",
+        "3",
+        "--max-steps",
+        "30",
+        "--every",
+        "10",
+    ]
+    assert main(args) == 0
+    out = capsys.readouterr().out
+    assert "locked in" in out and "tick 11" in out and "tick 12" not in out
+
+
+def test_fourroom_trace_then_show(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    trace = tmp_path / "run.jsonl"
+    assert main(["fourroom", "--start", "9", "9", "--quiet", "--trace", str(trace)]) == 0
+    assert len(trace.read_text().splitlines()) == 8
+    capsys.readouterr()
+    assert main(["show", str(trace), "--tick", "3"]) == 0
+    out = capsys.readouterr().out
+    assert "tick 3" in out and "[waiting]" in out and "tick 4" not in out
+
+
+def test_graph_writes_dot(tmp_path: Path) -> None:
+    target = tmp_path / "house.dot"
+    assert main(["graph", "fourroom", "-o", str(target)]) == 0
+    assert target.read_text().startswith('digraph "House"')
+
+
+def test_bad_arguments_are_explained(capsys: pytest.CaptureFixture[str]) -> None:
+    with pytest.raises(SystemExit) as stop:
+        main(["fourroom", "--start", "12", "0"])
+    assert stop.value.code == 2
+    assert "a coordinate must be 0..9" in capsys.readouterr().err
+    assert main(["show", "/nonexistent/trace.jsonl"]) == 2
+    assert "No such file" in capsys.readouterr().err
+
+
+@pytest.mark.parametrize("command", [[], ["fourroom"], ["graph"], ["show"]])
+def test_every_command_has_help(command: list[str]) -> None:
+    out = subprocess.run(
+        [sys.executable, "-m", "taskhier", *command, "--help"],
+        capture_output=True,
+        text=True,
+        check=True,
+    ).stdout
+    assert "usage: taskhier" in out

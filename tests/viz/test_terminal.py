@@ -1,0 +1,20 @@
+"""Execution trees printed in the terminal."""
+
+from rich.console import Console
+
+from taskhier.domains.fourroom.run import run_episode
+from taskhier.execution.trace import TickRecord
+from taskhier.viz.terminal import print_tick
+
+
+def test_a_tick_prints_as_an_indented_tree_with_statuses() -> None:
+    records: list[TickRecord] = []
+    run_episode((9, 9), on_tick=lambda record, env: records.append(record))
+    console = Console(record=True, width=120, color_system=None)
+    print_tick(records[2], console)
+    text = console.export_text()
+    lines = text.splitlines()
+    assert lines[0].startswith("tick 3")
+    assert "House  s='upper-right'  ⊗(X(5, left), Y(7, null))  [running]" in lines[1]
+    assert lines[2].lstrip("│├└─ ").startswith("X  s=7 b=1  left  [running]")
+    assert lines[3].lstrip("│├└─ ").startswith("Y  s=7 b=1  null  [waiting]")
