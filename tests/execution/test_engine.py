@@ -84,3 +84,20 @@ def test_same_seed_gives_an_identical_json_lines_trace(tmp_path: Path) -> None:
     assert first != other
     lines = first.splitlines()
     assert json.loads(lines[0])["nodes"][0]["path"] == "House"
+
+
+def test_a_key_error_inside_observe_is_not_mistaken_for_a_missing_sensor() -> None:
+    table = {1: "one"}
+    root = Module("Root", inputs=("n",), observe=lambda n: table[n], actions=(NULL,))
+    engine = Engine(Hierarchy(root, sensors=["n"]))
+    with pytest.raises(KeyError, match="2"):
+        engine.tick({"n": 2})
+
+
+def test_the_running_action_is_visible_on_the_instance() -> None:
+    root = Module("Root", actions=(Primitive("a", 1, name="push"),))
+    engine = Engine(Hierarchy(root))
+    assert engine.instance("Root").action is None
+    engine.tick({})
+    action = engine.instance("Root").action
+    assert action is not None and action.name == "push"

@@ -11,7 +11,7 @@ from taskhier.core.errors import ExecutionError
 from taskhier.core.hierarchy import Hierarchy
 from taskhier.execution.clock import Clock, StepClock
 from taskhier.execution.instance import Instance
-from taskhier.execution.plans import RUNNING
+from taskhier.execution.plans import RUNNING, Plan
 from taskhier.execution.trace import NodeRecord, TickRecord
 
 RawNode = tuple[Instance, Any, Any, Action | None, str]
@@ -49,7 +49,6 @@ class Engine:
         self.max_redecisions = max_redecisions
         self.sensors: Mapping[str, Any] = {}
         self.command: dict[str, Any] = {}
-        self.owners: dict[str, Instance] = {}
         self.raw: list[RawNode | None] | None = None
         self.interrupt_listeners: list[Callable[[Instance], None]] = []
         self.root = Instance(self, hierarchy, hierarchy.root, hierarchy.root.name, None)
@@ -72,7 +71,6 @@ class Engine:
         self.sensors = sensors
         command: dict[str, Any] = {}
         self.command = command
-        self.owners = {}
         if self.tracing:
             self.raw = []
         root = self.root
@@ -93,12 +91,25 @@ class Engine:
         self.raw = None
         self.command = {}
 
-    def conflict(self, effector: str, second: Instance) -> None:
-        """Raise the error for two active leaves commanding one effector in one tick."""
-        first = self.owners[effector]
+    def conflict(self, effector: str, second: Plan) -> None:
+        """Raise the error for two active leaves commanding one effector in one tick.
+
+        Found by search, not bookkeeping, so that the hot path stores no owners.
+        """
+        first = "an earlier leaf"
+        for inst in self._by_path.values():
+            plan = inst.running
+            if (
+                inst is not second.owner
+                and inst.sensed == self.tick_no
+                and plan is not None
+                and plan.commands(effector)
+            ):
+                first = inst.path
+                break
         raise ExecutionError(
-            f"effector {effector!r} commanded twice in tick {self.tick_no}: by {first.path} "
-            f"and by {second.path}"
+            f"effector {effector!r} commanded twice in tick {self.tick_no}: by {first} "
+            f"and by {second.owner.path}"
         )
 
     def on_interrupt(self, listener: Callable[[Instance], None]) -> None:

@@ -13,6 +13,7 @@ from taskhier.core.actions import NULL, Action, Concurrent, Invoke, Null, Primit
 from taskhier.core.errors import ExecutionError
 from taskhier.core.exits import Exit
 from taskhier.core.module import Module
+from taskhier.execution.compile import compile_sense
 from taskhier.execution.plans import (
     RUNNING,
     SKIPPED,
@@ -66,6 +67,7 @@ class Instance:
         "path",
         "plans",
         "running",
+        "sense",
         "sensed",
         "sources",
         "state",
@@ -101,6 +103,7 @@ class Instance:
         for action in (*module.actions, *(e.action for e in module.exits if e.action)):
             self._plan_for(action)
         self.decide = self._make_decide()
+        self.sense: Callable[[], None] = compile_sense(self)
         self.state: Any = None
         self.block: Any = None
         self.sensed = _NEVER
@@ -171,61 +174,49 @@ class Instance:
         available = module.available
         with_call = module.policy_takes_invocation
 
-        def from_policy() -> Plan:
+        def unknown(action: Any) -> ExecutionError:
+            return ExecutionError(
+                f"{self.path}: policy chose {action!r} in state {self.state!r}, which is not "
+                f"one of the actions module {module.name!r} declares"
+            )
+
+        if available is None and not with_call:
+
+            def from_state() -> Plan:
+                action = policy(self.state)
+                plan = plans.get(action)
+                if plan is None:
+                    raise unknown(action)
+                return plan
+
+            return from_state
+        if available is None:
+
+            def from_state_and_call() -> Plan:
+                action = policy(self.state, self.call)
+                plan = plans.get(action)
+                if plan is None:
+                    raise unknown(action)
+                return plan
+
+            return from_state_and_call
+
+        def checked() -> Plan:
             state = self.state
             action = policy(state, self.call) if with_call else policy(state)
             plan = plans.get(action)
             if plan is None:
-                raise ExecutionError(
-                    f"{self.path}: policy chose {action!r} in state {state!r}, which is not one "
-                    f"of the actions module {module.name!r} declares"
-                )
-            if available is not None and action not in available(state):
+                raise unknown(action)
+            if action not in available(state):
                 raise ExecutionError(
                     f"{self.path}: policy chose {action.name} in state {state!r}, but it is "
                     "not available there"
                 )
             return plan
 
-        return from_policy
+        return checked
 
     # ----------------------------------------------------------------- sensing
-    def sense(self) -> None:
-        """Determine state, block and the exit that holds, once per tick (lazy, memoised)."""
-        engine = self.engine
-        tick = engine.tick_no
-        self.sensed = tick
-        values = []
-        for source in self.sources:
-            if isinstance(source, str):
-                try:
-                    values.append(engine.sensors[source])
-                except KeyError:
-                    raise ExecutionError(
-                        f"{self.path}: reads sensor {source!r}, which the environment did "
-                        f"not provide in tick {tick} (got: {sorted(engine.sensors)})"
-                    ) from None
-            else:
-                if source.sensed != tick:
-                    source.sense()
-                values.append(source.block)
-        observe = self.observe
-        if observe is None:
-            state = values[0] if len(values) == 1 else (tuple(values) if values else None)
-        elif self.uses_memory:
-            state = observe(self.memory, *values)
-        else:
-            state = observe(*values)
-        self.state = state
-        partition = self.partition
-        self.block = state if partition is None else partition(state)
-        found = None
-        for ex in self.exits:
-            if ex.test(state):
-                found = ex
-                break
-        self.exit_found = found
-
     def pending_exit(self) -> Exit | None:
         """The exit that holds in this tick's state, if any (senses if needed)."""
         if self.sensed != self.engine.tick_no:
@@ -280,9 +271,8 @@ class Instance:
         self.fresh = False
         found = self.exit_found
         plan = self.running
-        if found is not None and (
-            plan is None or engine.polling or found.action is None or plan.action is found.action
-        ):
+        free = plan is None or engine.polling or plan.instant
+        if found is not None and (free or found.action is None or plan.action is found.action):  # type: ignore[union-attr]
             if found.action is None:
                 self._finish()
                 if slot >= 0:
@@ -290,25 +280,28 @@ class Instance:
                 return SKIPPED
             chosen = self.plans[found.action]
             self.exiting = True
-        elif plan is None or engine.polling:
+        elif free:
             chosen = self.decide()
             if chosen is not plan:
                 self.exiting = False
         else:
-            chosen = plan
-        for _ in range(engine.max_redecisions):
+            chosen = plan  # type: ignore[assignment]
+        attempts = 0
+        while True:
             if chosen is not plan:
                 self._switch(chosen)
+                plan = chosen
             outcome = chosen.step()
             if outcome == RUNNING:
                 if slot >= 0:
                     trace[slot] = (self, self.state, self.block, chosen.action, status)  # type: ignore[index]
                 return RUNNING
-            self.running = plan = None
-            for kid in chosen.children():
-                if kid.active:
-                    self.lingering = chosen
-                    break
+            if not chosen.instant:
+                self.running = plan = None
+                for kid in chosen.children():
+                    if kid.active:
+                        self.lingering = chosen
+                        break
             if self.exiting and outcome != STOPPED:
                 self._finish()
                 if slot >= 0:
@@ -318,6 +311,9 @@ class Instance:
                 if slot >= 0:
                     trace[slot] = (self, self.state, self.block, chosen.action, status)  # type: ignore[index]
                 return RUNNING
+            attempts += 1
+            if attempts >= engine.max_redecisions:
+                break
             chosen = self.decide()
             self.exiting = False
         raise ExecutionError(

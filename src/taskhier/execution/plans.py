@@ -26,9 +26,14 @@ STOPPED = 3
 
 
 class Plan(ABC):
-    """Base plan: the action it runs and the instance that owns it."""
+    """Base plan: the action it runs and the instance that owns it.
+
+    `instant` plans (primitive, null) last one tick and are re-decided every tick in both
+    modes; they stay the owner's running plan only so that it can be inspected.
+    """
 
     __slots__ = ("action", "owner")
+    instant = False
 
     def __init__(self, owner: Instance, action: Action) -> None:
         self.owner = owner
@@ -48,11 +53,16 @@ class Plan(ABC):
         """Child instances this plan may run."""
         return ()
 
+    def commands(self, effector: str) -> bool:
+        """Whether this plan itself writes `effector` (used to explain a conflict)."""
+        return False
+
 
 class PrimitivePlan(Plan):
     """Writes one effector of the joint command; a callable value is evaluated on the state."""
 
     __slots__ = ("dynamic", "effector", "value")
+    instant = True
 
     def __init__(self, owner: Instance, action: Action, effector: str, value: Any) -> None:
         super().__init__(owner, action)
@@ -62,20 +72,22 @@ class PrimitivePlan(Plan):
 
     def step(self) -> int:
         owner = self.owner
-        engine = owner.engine
-        command = engine.command
+        command = owner.engine.command
         effector = self.effector
         if effector in command:
-            engine.conflict(effector, owner)
+            owner.engine.conflict(effector, self)
         command[effector] = self.value(owner.state) if self.dynamic else self.value
-        engine.owners[effector] = owner
         return DONE
+
+    def commands(self, effector: str) -> bool:
+        return effector == self.effector
 
 
 class NullPlan(Plan):
     """Does nothing for one tick."""
 
     __slots__ = ()
+    instant = True
 
     def step(self) -> int:
         return DONE
@@ -230,18 +242,24 @@ class ConcurrentPlan(Plan):
         return SKIPPED if skipped == len(kids) and not self.leaves else DONE
 
     def _step_all(self, kids: tuple[Instance, ...]) -> int:
-        ready = True
+        tick = self.owner.engine.tick_no
         for kid in kids:
-            if kid.pending_exit() is None:
-                ready = False
+            if kid.sensed != tick:
+                kid.sense()
+            if kid.exit_found is None:
                 break
-        if not ready:
-            for kid in kids:
-                if kid.pending_exit() is None:
-                    kid.run()
-                else:
-                    kid.wait()
-            return RUNNING
+        else:
+            return self._finish_all(kids)
+        for kid in kids:
+            if kid.sensed != tick:
+                kid.sense()
+            if kid.exit_found is None:
+                kid.run()
+            else:
+                kid.wait()
+        return RUNNING
+
+    def _finish_all(self, kids: tuple[Instance, ...]) -> int:
         running = skipped = 0
         for kid in kids:
             outcome = kid.run()
@@ -260,3 +278,6 @@ class ConcurrentPlan(Plan):
 
     def children(self) -> tuple[Instance, ...]:
         return self.kids
+
+    def commands(self, effector: str) -> bool:
+        return any(leaf.commands(effector) for leaf in self.leaves)
