@@ -2,6 +2,7 @@
 
 import json
 from pathlib import Path
+from typing import Any
 
 import pytest
 
@@ -11,6 +12,7 @@ from taskhier import (
     ExecutionError,
     Exit,
     Hierarchy,
+    Invoke,
     ManualClock,
     Module,
     Primitive,
@@ -101,3 +103,41 @@ def test_the_running_action_is_visible_on_the_instance() -> None:
     engine.tick({})
     action = engine.instance("Root").action
     assert action is not None and action.name == "push"
+
+
+def test_lazy_sensing_matches_bottom_up_evaluation_once_per_tick() -> None:
+    calls: list[str] = []
+
+    def counted(name: str, fn: Any) -> Any:
+        def wrapper(*args: Any) -> Any:
+            calls.append(name)
+            return fn(*args)
+
+        return wrapper
+
+    low = Module(
+        "Low",
+        inputs=("v",),
+        observe=counted("Low", lambda v: v + 1),
+        partition=lambda s: s // 10,
+        actions=(NULL,),
+    )
+    mid = Module(
+        "Mid", inputs=("Low",), observe=counted("Mid", lambda b: b * 100), actions=(Invoke(low),)
+    )
+    top = Module(
+        "Top",
+        inputs=("Mid", "v"),
+        observe=counted("Top", lambda m, v: (m, v)),
+        actions=(Invoke(mid),),
+    )
+    engine = Engine(Hierarchy(top, sensors=["v"]))
+    for v in (5, 19, 42):
+        calls.clear()
+        engine.tick({"v": v})
+        low_state = v + 1
+        mid_state = (low_state // 10) * 100
+        assert engine.instance("Top/Mid/Low").state == low_state
+        assert engine.instance("Top/Mid").state == mid_state
+        assert engine.root.state == (mid_state, v)
+        assert sorted(calls) == ["Low", "Mid", "Top"], "each instance sensed once per tick"

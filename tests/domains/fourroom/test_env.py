@@ -84,3 +84,14 @@ def test_ansi_rendering_shows_robot_walls_and_doors() -> None:
     rows = text.splitlines()
     assert rows[0].startswith("R")
     assert len(rows) == 11 and "+" in rows[5]
+
+
+def test_it_is_registered_with_gymnasium() -> None:
+    import gymnasium
+
+    from taskhier.domains.fourroom import ENV_ID
+
+    env = gymnasium.make(ENV_ID, perturb=0.1, max_steps=50)
+    obs, info = env.reset(seed=4, options={"start": (3, 3)})
+    assert list(obs) == [3, 3] and info["room"] == 0
+    env.close()
