@@ -12,6 +12,6 @@ from taskhier.domains.fourroom.run import EpisodeResult, run_episode
 ENV_ID = "taskhier/FourRoom-v0"
 
 if ENV_ID not in gymnasium.registry:
-    gymnasium.register(ENV_ID, entry_point=FourRoomEnv)
+    gymnasium.register(ENV_ID, entry_point="taskhier.domains.fourroom.env:FourRoomEnv")
 
 __all__ = ["ENV_ID", "EpisodeResult", "FourRoomEnv", "build_house", "run_episode"]
