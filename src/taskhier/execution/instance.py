@@ -217,12 +217,6 @@ class Instance:
         return checked
 
     # ----------------------------------------------------------------- sensing
-    def pending_exit(self) -> Exit | None:
-        """The exit that holds in this tick's state, if any (senses if needed)."""
-        if self.sensed != self.engine.tick_no:
-            self.sense()
-        return self.exit_found
-
     # ----------------------------------------------------------------- control
     def start(self, call: Invoke) -> None:
         """Begin an invocation: the goal joins the module's exits until it ends.
