@@ -4,12 +4,24 @@ from __future__ import annotations
 
 import inspect
 from collections.abc import Callable, Mapping, Sequence
-from typing import Any
+from typing import TYPE_CHECKING, Any, Protocol, runtime_checkable
 
 from taskhier.core.actions import Action, Concurrent, Invoke, Sequential
 from taskhier.core.exits import Exit
 
-Policy = Callable[..., Action] | Mapping[Any, Action]
+if TYPE_CHECKING:
+    from taskhier.execution.instance import Instance
+
+
+@runtime_checkable
+class InstancePolicy(Protocol):
+    """A policy that decides from the whole running instance (its engine's sensors, its
+    children's states), such as a learned one; `choose` returns one of the declared actions."""
+
+    def choose(self, instance: Instance) -> Action: ...
+
+
+Policy = Callable[..., Action] | Mapping[Any, Action] | InstancePolicy
 
 
 class Module:
@@ -22,7 +34,8 @@ class Module:
       Without it the state is the single input, or the tuple of inputs.
     - `partition` (P): state → output block; identity when omitted.
     - `actions` (A) and `available`: the declared actions, and those available in a state.
-    - `policy` (π): state → action, or (state, invocation) → action, or a mapping.
+    - `policy` (π): state → action, (state, invocation) → action, a mapping, or an
+      `InstancePolicy` (e.g. learned values).
     - `exits` (E): exits that hold for every invocation; invocations add their goals.
     """
 
@@ -80,6 +93,11 @@ class Module:
         self.on_interrupt = on_interrupt
         self.doc = doc
 
+    def set_policy(self, policy: Policy | None) -> None:
+        """Replace the policy (e.g. install learned values); engines built later use it."""
+        self.policy = policy
+        self.policy_takes_invocation = _takes_two_arguments(policy)
+
     @property
     def is_perception(self) -> bool:
         """A perception module has inputs and outputs but no actions."""
@@ -108,7 +126,7 @@ class Module:
 
 
 def _takes_two_arguments(policy: Policy | None) -> bool:
-    if policy is None or isinstance(policy, Mapping):
+    if policy is None or isinstance(policy, Mapping | InstancePolicy):
         return False
     try:
         params = inspect.signature(policy).parameters.values()

@@ -12,7 +12,7 @@ from typing import TYPE_CHECKING, Any
 from taskhier.core.actions import NULL, Action, Concurrent, Invoke, Null, Primitive, Sequential
 from taskhier.core.errors import ExecutionError
 from taskhier.core.exits import Exit
-from taskhier.core.module import Module
+from taskhier.core.module import InstancePolicy, Module
 from taskhier.execution.compile import compile_sense
 from taskhier.execution.plans import (
     RUNNING,
@@ -159,6 +159,23 @@ class Instance:
                 else plans.setdefault(NULL, NullPlan(self, NULL))
             )
             return lambda: only
+        def unknown(action: Any) -> ExecutionError:
+            return ExecutionError(
+                f"{self.path}: policy chose {action!r} in state {self.state!r}, which is not "
+                f"one of the actions module {module.name!r} declares"
+            )
+
+        if isinstance(policy, InstancePolicy):
+            choose = policy.choose
+
+            def from_instance() -> Plan:
+                action = choose(self)
+                plan = plans.get(action)
+                if plan is None:
+                    raise unknown(action)
+                return plan
+
+            return from_instance
         if isinstance(policy, Mapping):
             table = policy
 
@@ -173,12 +190,6 @@ class Instance:
             return from_table
         available = module.available
         with_call = module.policy_takes_invocation
-
-        def unknown(action: Any) -> ExecutionError:
-            return ExecutionError(
-                f"{self.path}: policy chose {action!r} in state {self.state!r}, which is not "
-                f"one of the actions module {module.name!r} declares"
-            )
 
         if available is None and not with_call:
 
