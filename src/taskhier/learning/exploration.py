@@ -1,0 +1,91 @@
+"""Exploration: ε-greedy, and Boltzmann with a per-module temperature that cools when the
+module's subtask ends (Dietterich's schedule)."""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+from typing import Any, Protocol
+
+import numpy as np
+
+
+class Exploration(Protocol):
+    """Chooses an index among candidate values; told when a module's subtask ends."""
+
+    def pick(self, module: str, values: Sequence[float], rng: np.random.Generator) -> int: ...
+
+    def subtask_ended(self, module: str) -> None: ...
+
+    def state(self) -> dict[str, Any]: ...
+
+    def restore(self, state: dict[str, Any]) -> None: ...
+
+
+def greedy_index(values: Sequence[float]) -> int:
+    """Index of the largest value; ties go to the first (deterministic)."""
+    best = 0
+    for i in range(1, len(values)):
+        if values[i] > values[best]:
+            best = i
+    return best
+
+
+class EpsilonGreedy:
+    """With probability ε a uniformly random choice, otherwise the greedy one."""
+
+    def __init__(self, epsilon: float = 0.1) -> None:
+        if not 0.0 <= epsilon <= 1.0:
+            raise ValueError(f"epsilon must be in [0, 1], got {epsilon}")
+        self.epsilon = epsilon
+
+    def pick(self, module: str, values: Sequence[float], rng: np.random.Generator) -> int:
+        if rng.random() < self.epsilon:
+            return int(rng.integers(len(values)))
+        return greedy_index(values)
+
+    def subtask_ended(self, module: str) -> None:
+        """ε-greedy keeps no per-module schedule."""
+
+    def state(self) -> dict[str, Any]:
+        return {"kind": "epsilon", "epsilon": self.epsilon}
+
+    def restore(self, state: dict[str, Any]) -> None:
+        self.epsilon = float(state["epsilon"])
+
+
+class Boltzmann:
+    """Softmax over values at a temperature per module; each time a module's subtask ends its
+    temperature is multiplied by `decay`, down to `minimum` (then it is nearly greedy)."""
+
+    def __init__(self, initial: float = 50.0, decay: float = 0.99, minimum: float = 0.05) -> None:
+        if initial <= 0 or minimum <= 0 or not 0 < decay <= 1:
+            raise ValueError("Boltzmann needs initial > 0, minimum > 0 and 0 < decay <= 1")
+        self.initial = initial
+        self.decay = decay
+        self.minimum = minimum
+        self.temperatures: dict[str, float] = {}
+
+    def temperature(self, module: str) -> float:
+        return self.temperatures.get(module, self.initial)
+
+    def pick(self, module: str, values: Sequence[float], rng: np.random.Generator) -> int:
+        t = self.temperature(module)
+        top = max(values)
+        weights = [math.exp((v - top) / t) for v in values]
+        total = sum(weights)
+        r = rng.random() * total
+        for i, w in enumerate(weights):
+            r -= w
+            if r <= 0:
+                return i
+        return len(values) - 1
+
+    def subtask_ended(self, module: str) -> None:
+        self.temperatures[module] = max(self.minimum, self.temperature(module) * self.decay)
+
+    def state(self) -> dict[str, Any]:
+        return {"kind": "boltzmann", "temperatures": dict(self.temperatures)}
+
+    def restore(self, state: dict[str, Any]) -> None:
+        self.temperatures = {str(k): float(v) for k, v in state["temperatures"].items()}

@@ -1,0 +1,116 @@
+"""Learners on tiny domains whose answers are known exactly (3-state chain, 2-room corridor)."""
+
+import pytest
+
+from taskhier import Engine, ExecutionError, Exit, Invoke, Module
+from taskhier.domains.corridor import corridor_problem, optimal_return
+from taskhier.learning import (
+    Boltzmann,
+    EpsilonGreedy,
+    FlatQLearner,
+    HierarchicalLearner,
+    LearnedPolicy,
+    evaluate,
+)
+from taskhier.learning.graph import Context
+
+
+def train(learner: HierarchicalLearner | FlatQLearner, episodes: int) -> None:
+    for _ in range(episodes):
+        learner.run_episode()
+
+
+def test_flat_q_learns_the_exact_values_of_a_three_state_chain() -> None:
+    problem = corridor_problem(length=3, door=None)
+    learner = FlatQLearner(problem, alpha=0.5, exploration=EpsilonGreedy(0.5), seed=0)
+    train(learner, 400)
+    q = learner.table.values
+    assert q[(0, "right")] == pytest.approx(-2.0, abs=1e-3)
+    assert q[(1, "right")] == pytest.approx(-1.0, abs=1e-3)
+    assert q[(0, "left")] == pytest.approx(-3.0, abs=1e-3), "bumping the wall costs a step"
+    assert evaluate(problem, flat=True).mean == pytest.approx(-1.5)
+
+
+@pytest.mark.parametrize("method", ["maxq", "smdp"])
+def test_hierarchical_learners_solve_the_two_room_corridor(method: str) -> None:
+    problem = corridor_problem(length=6, door=3)
+    learner = HierarchicalLearner(problem, method=method, alpha=0.5, seed=1)
+    train(learner, 300)
+    for mode in ("polling", "hierarchical"):
+        result = evaluate(problem, mode=mode)
+        assert result.exact and result.mean == pytest.approx(problem.optimum), mode
+
+
+def test_maxq_decomposed_values_equal_the_exact_values() -> None:
+    problem = corridor_problem(length=6, door=3)
+    learner = HierarchicalLearner(problem, method="maxq", alpha=0.5, seed=2)
+    train(learner, 400)
+    for cell in range(5):
+        value = learner.value(learner.root, Context(), {"cell": cell})
+        assert value == pytest.approx(optimal_return(6, cell), abs=1e-2), cell
+    walk = learner.nodes["Walk"]
+    to_door = walk_context(learner, "door")
+    assert learner.value(walk, to_door, {"cell": 0}) == pytest.approx(-3.0, abs=1e-2)
+
+
+def walk_context(learner: HierarchicalLearner, target: str) -> Context:
+    for ref in learner.root.actions:
+        if ref.context.params == (("target", target),):
+            return ref.context
+    raise AssertionError(target)
+
+
+def test_abstraction_and_method_change_the_number_of_stored_values() -> None:
+    problem = corridor_problem(length=6, door=3)
+    maxq = HierarchicalLearner(problem, method="maxq", alpha=0.5, seed=0)
+    train(maxq, 50)
+    flat = FlatQLearner(corridor_problem(length=6, door=3), alpha=0.5, seed=0)
+    train(flat, 50)
+    assert sum(flat.stored_values().values()) == 10, "5 non-terminal cells × 2 actions"
+    assert set(maxq.stored_values()) == {"C[Root]", "C[Walk]", "V[Walk]"}
+
+
+def test_hand_coded_and_learned_modules_mix_in_one_hierarchy() -> None:
+    problem = corridor_problem(length=6, door=3)
+    walk = problem.hierarchy.modules["Walk"]
+    straight = Invoke(walk, walk_goal(problem), target="end")
+    root = Module("Root", inputs=("cell",), actions=(straight,), doc="always walk to the end")
+    mixed = corridor_problem(length=6, door=3, root=root)
+    assert not isinstance(mixed.hierarchy.root.policy, LearnedPolicy)
+    learner = HierarchicalLearner(mixed, method="maxq", alpha=0.5, seed=3)
+    train(learner, 300)
+    assert evaluate(mixed).mean == pytest.approx(mixed.optimum)
+    assert learner.value(learner.root, Context(), {"cell": 1}) == pytest.approx(-4.0, abs=1e-2)
+
+
+def walk_goal(problem: object) -> Exit:
+    return Exit(lambda c: c == 5)
+
+
+def test_boltzmann_cools_each_module_when_its_subtask_ends() -> None:
+    schedule = Boltzmann(initial=10.0, decay=0.5, minimum=1.0)
+    problem = corridor_problem(length=6, door=3)
+    learner = HierarchicalLearner(problem, method="maxq", exploration=schedule, seed=0)
+    train(learner, 3)
+    assert schedule.temperature("Walk") < schedule.temperature("Root") <= 10.0
+    assert schedule.temperature("Walk") >= 1.0
+    for _ in range(20):
+        schedule.subtask_ended("Root")
+    assert schedule.temperature("Root") == 1.0
+
+
+def test_bad_settings_are_rejected() -> None:
+    problem = corridor_problem()
+    with pytest.raises(ValueError, match="method must be one of"):
+        HierarchicalLearner(problem, method="sarsa")
+    with pytest.raises(ValueError, match="alpha"):
+        HierarchicalLearner(problem, alpha=0.0)
+    with pytest.raises(ValueError, match="epsilon"):
+        EpsilonGreedy(1.5)
+
+
+def test_an_unbound_learned_policy_explains_itself() -> None:
+    problem = corridor_problem(length=3, door=None)
+    engine = Engine(problem.hierarchy)
+    with pytest.raises(ExecutionError, match="no learner has been bound"):
+        engine.tick({"cell": 0})
