@@ -64,7 +64,7 @@ def test_bad_arguments_are_explained(capsys: pytest.CaptureFixture[str]) -> None
     assert "No such file" in capsys.readouterr().err
 
 
-@pytest.mark.parametrize("command", [[], ["fourroom"], ["graph"], ["show"]])
+@pytest.mark.parametrize("command", [[], ["fourroom"], ["graph"], ["show"], ["learn"], ["solve"]])
 def test_every_command_has_help(command: list[str]) -> None:
     out = subprocess.run(
         [sys.executable, "-m", "taskhier", *command, "--help"],
@@ -73,3 +73,63 @@ def test_every_command_has_help(command: list[str]) -> None:
         check=True,
     ).stdout
     assert "usage: taskhier" in out
+
+
+def test_learn_prints_a_json_summary_and_a_plot(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    plot = tmp_path / "curve.png"
+    args = [
+        "learn",
+        "taxi",
+        "--steps",
+        "3000",
+        "--eval-every",
+        "1500",
+        "--seeds",
+        "2",
+        "--alpha",
+        "0.5",
+        "--json",
+        "--plot",
+        str(plot),
+    ]
+    assert main(args) == 0
+    data = json.loads(capsys.readouterr().out)
+    assert data["optimum"] == pytest.approx(7.93)
+    assert data["seeds"] == [0, 1] and len(data["curves"]) == 2
+    assert data["stored_values"] > 0 and data["steps_per_second"] > 0
+    assert plot.read_bytes()[:4] == b"\x89PNG"
+
+
+def test_learn_resumes_from_its_checkpoint(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    saved = tmp_path / "run.json"
+    base = [
+        "learn",
+        "taxi",
+        "--steps",
+        "2000",
+        "--eval-every",
+        "1000",
+        "--json",
+        "--checkpoint",
+        str(saved),
+    ]
+    assert main(base) == 0
+    first = json.loads(capsys.readouterr().out)
+    assert main([*base, "--resume"]) == 0
+    again = json.loads(capsys.readouterr().out)
+    assert again["curves"] == first["curves"], "a finished run is read back, not redone"
+    assert main([*base[:-2], "--steps", "3000", "--checkpoint", str(saved), "--resume"]) == 2
+    assert "differs in: steps" in capsys.readouterr().err
+
+
+def test_solve_reports_the_exact_optima(capsys: pytest.CaptureFixture[str]) -> None:
+    assert main(["solve", "taxi", "--variant", "dry", "--variant", "dietterich", "--json"]) == 0
+    data = json.loads(capsys.readouterr().out)["variants"]
+    assert data["dry"]["optimal_mean_return"] == pytest.approx(7.93)
+    assert data["dietterich"]["optimal_mean_return"] == pytest.approx(6.93)
+    assert main(["solve", "taxi", "--variant", "snowy"]) == 2
+    assert "unknown taxi variant 'snowy'" in capsys.readouterr().err

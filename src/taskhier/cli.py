@@ -6,9 +6,12 @@ import argparse
 import json
 import sys
 from collections.abc import Callable, Sequence
+from dataclasses import asdict
 from pathlib import Path
+from typing import Any
 
 from rich.console import Console
+from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeRemainingColumn
 from rich.table import Table
 
 from taskhier import __version__
@@ -16,12 +19,32 @@ from taskhier.core.hierarchy import Hierarchy
 from taskhier.domains.fourroom.env import FourRoomEnv
 from taskhier.domains.fourroom.hierarchy import build_house
 from taskhier.domains.fourroom.run import run_episode
+from taskhier.domains.taxi.env import VARIANTS, variant
+from taskhier.domains.taxi.hierarchy import build_taxi
+from taskhier.domains.taxi.model import optimal_mean_return
+from taskhier.domains.taxi.problem import taxi_problem
 from taskhier.execution.trace import TickRecord, TraceWriter, read_trace
+from taskhier.learning import checkpoint
+from taskhier.learning.experiment import (
+    METHODS,
+    RunConfig,
+    RunResult,
+    Summary,
+    result_from_json,
+    save_progress,
+    train,
+)
+from taskhier.learning.problem import Problem
 from taskhier.viz.dot import hierarchy_to_dot
+from taskhier.viz.plots import plot_curves
 from taskhier.viz.terminal import print_tick
 
 #: Hierarchies that `taskhier graph NAME` can draw.
-GRAPHS: dict[str, Callable[[], Hierarchy]] = {"fourroom": build_house}
+GRAPHS: dict[str, Callable[[], Hierarchy]] = {"fourroom": build_house, "taxi": build_taxi}
+#: Domains that `taskhier learn` and `solve` know: (variant, abstraction) → problem.
+LEARNING_DOMAINS: dict[str, Callable[[str, bool], Problem]] = {"taxi": taxi_problem}
+#: Exact optimal mean return of each learning domain's variant.
+OPTIMA: dict[str, Callable[[str], float]] = {"taxi": optimal_mean_return}
 
 
 def _cell(text: str) -> int:
@@ -146,7 +169,116 @@ def build_parser() -> argparse.ArgumentParser:
     )
     show.add_argument("--tick", type=int, metavar="T", help="print only tick T")
     show.set_defaults(handler=_run_show)
+    _add_learning_commands(commands)
     return parser
+
+
+def _add_learning_commands(commands: Any) -> None:
+    learn = commands.add_parser(
+        "learn",
+        help="learn a hierarchy's policies (MAXQ-Q, SMDP-Q or flat Q) over seeds",
+        description="Train on a domain over several seeds, evaluating the greedy policy every "
+        "--eval-every primitive steps (exact mean over the start states where the domain is "
+        "deterministic), and print a summary against the exact optimum.",
+    )
+    learn.add_argument("domain", choices=sorted(LEARNING_DOMAINS), help="which domain")
+    learn.add_argument(
+        "--variant",
+        default="dry",
+        help="domain variant (taxi: " + ", ".join(VARIANTS) + "; default: dry)",
+    )
+    learn.add_argument(
+        "--method",
+        choices=METHODS,
+        default="maxq",
+        help="maxq (value decomposition), smdp (Q per module) or flat",
+    )
+    learn.add_argument(
+        "--abstraction",
+        action=argparse.BooleanOptionalAction,
+        default=True,
+        help="use the domain's state abstraction (MAXQ; default: on)",
+    )
+    learn.add_argument(
+        "--execution",
+        choices=("polling", "strict"),
+        default="polling",
+        help="how the greedy policy is executed when evaluated (default: polling)",
+    )
+    learn.add_argument(
+        "--steps", type=_positive, default=50_000, help="primitive steps per seed (default: 50000)"
+    )
+    learn.add_argument(
+        "--seeds", type=_positive, default=1, metavar="K", help="number of seeds (default: 1)"
+    )
+    learn.add_argument("--seed", type=int, default=0, help="first seed (default: 0)")
+    learn.add_argument(
+        "--eval-every",
+        type=_positive,
+        default=2_000,
+        metavar="N",
+        help="evaluate the greedy policy every N steps (default: 2000)",
+    )
+    learn.add_argument("--alpha", type=float, default=0.25, help="learning rate (default: 0.25)")
+    learn.add_argument(
+        "--exploration",
+        choices=("epsilon", "boltzmann"),
+        default="epsilon",
+        help="ε-greedy, or Boltzmann cooled when a subtask ends",
+    )
+    learn.add_argument("--epsilon", type=_probability, default=0.1, help="ε (default: 0.1)")
+    learn.add_argument(
+        "--temperature",
+        type=float,
+        default=50.0,
+        help="initial Boltzmann temperature (default: 50)",
+    )
+    learn.add_argument(
+        "--cooling",
+        type=float,
+        default=0.99,
+        help="Boltzmann temperature factor per ended subtask (default: 0.99)",
+    )
+    learn.add_argument(
+        "--no-all-states",
+        action="store_true",
+        help="MAXQ: update only the state a child started in",
+    )
+    learn.add_argument(
+        "--checkpoint",
+        type=Path,
+        metavar="FILE",
+        help="save progress to FILE after every evaluation and on Ctrl-C",
+    )
+    learn.add_argument(
+        "--resume",
+        action="store_true",
+        help="continue from --checkpoint FILE (same configuration required)",
+    )
+    learn.add_argument(
+        "--plot",
+        type=Path,
+        metavar="FILE.png",
+        help="write the learning curve with its 95 %% band to FILE.png",
+    )
+    learn.add_argument("--json", action="store_true", help="print the summary as one JSON object")
+    learn.set_defaults(handler=_run_learn)
+
+    solve = commands.add_parser(
+        "solve",
+        help="exact optimum of a domain by value iteration",
+        description="Solve a domain exactly (value iteration, undiscounted) and print the "
+        "optimal mean return over its start states.",
+    )
+    solve.add_argument("domain", choices=sorted(LEARNING_DOMAINS), help="which domain")
+    solve.add_argument(
+        "--variant",
+        action="append",
+        metavar="NAME",
+        help="variant to solve (repeatable; default: all)",
+    )
+    solve.add_argument("--json", action="store_true", help="print one JSON object")
+    solve.set_defaults(handler=_run_solve)
 
 
 def _run_fourroom(args: argparse.Namespace) -> int:
@@ -226,13 +358,134 @@ def _run_show(args: argparse.Namespace) -> int:
     return 0
 
 
+def _run_learn(args: argparse.Namespace) -> int:
+    if args.resume and args.checkpoint is None:
+        raise ValueError("--resume needs --checkpoint FILE")
+    variant(args.variant)
+    config = RunConfig(
+        domain=args.domain,
+        variant=args.variant,
+        method=args.method,
+        abstraction=args.abstraction,
+        execution=args.execution,
+        steps=args.steps,
+        eval_every=args.eval_every,
+        alpha=args.alpha,
+        exploration=args.exploration,
+        epsilon=args.epsilon,
+        temperature=args.temperature,
+        cooling=args.cooling,
+        all_states=not args.no_all_states,
+    )
+    seeds = list(range(args.seed, args.seed + args.seeds))
+    finished: list[RunResult] = []
+    current: dict[str, Any] | None = None
+    if args.resume:
+        saved = checkpoint.load(args.checkpoint, asdict(config))
+        finished = [result_from_json(r) for r in saved.get("finished", [])]
+        current = saved.get("current")
+    done = {r.seed for r in finished}
+    console = Console(stderr=True)
+    columns = (
+        TextColumn("{task.description}"),
+        BarColumn(),
+        MofNCompleteColumn(),
+        TimeRemainingColumn(),
+    )
+    with Progress(*columns, console=console, disable=args.json) as progress:
+        task = progress.add_task(
+            f"{args.method} on {args.domain}-{args.variant}", total=config.steps * len(seeds)
+        )
+        progress.advance(task, config.steps * len(done))
+        for seed in seeds:
+            if seed in done:
+                continue
+            resume = current if current is not None and current["seed"] == seed else None
+            if resume is not None:
+                progress.advance(task, int(resume["learner"]["steps"]))
+
+            def save_now(result: RunResult, state: dict[str, Any]) -> None:
+                if args.checkpoint is not None:
+                    save_progress(args.checkpoint, config, finished, result, state)
+
+            problem = LEARNING_DOMAINS[args.domain](args.variant, args.abstraction)
+            try:
+                result = train(
+                    config,
+                    problem,
+                    seed,
+                    resume=resume,
+                    on_progress=lambda n: progress.advance(task, n),
+                    on_checkpoint=save_now,
+                )
+            except KeyboardInterrupt:
+                where = f"; progress saved to {args.checkpoint}" if args.checkpoint else ""
+                console.print(f"interrupted during seed {seed}{where}")
+                return 130
+            finished.append(result)
+            if args.checkpoint is not None:
+                save_progress(args.checkpoint, config, finished, None, None)
+    summary = Summary(config, finished, OPTIMA[args.domain](args.variant))
+    data = summary.to_json()
+    if args.plot is not None:
+        title = f"{args.domain}-{args.variant}: {args.method}"
+        plot_curves(
+            {args.method: [r.curve for r in finished]},
+            args.plot,
+            title=title,
+            optimum=summary.optimum,
+        )
+        data["plot"] = str(args.plot)
+    if args.json:
+        print(json.dumps(data))
+        return 0
+    table = Table(title=f"{args.method} on {args.domain}-{args.variant}", show_header=False)
+    for key in (
+        "optimum",
+        "final_return",
+        "final_return_ci95",
+        "steps_to_within_0.5",
+        "steps_to_within_0.1",
+        "stored_values",
+        "steps_per_second",
+    ):
+        value = data.get(key)
+        table.add_row(key.replace("_", " "), "—" if value is None else f"{value:.6g}")
+    table.add_row("seeds", str(len(finished)))
+    Console().print(table)
+    return 0
+
+
+def _run_solve(args: argparse.Namespace) -> int:
+    names = args.variant or list(VARIANTS)
+    results = {}
+    for name in names:
+        variant(name)
+        results[name] = {
+            "optimal_mean_return": OPTIMA[args.domain](name),
+            "hidden_phase": VARIANTS[name].fickle_passenger,
+        }
+    if args.json:
+        print(json.dumps({"domain": args.domain, "variants": results}))
+        return 0
+    table = Table(title=f"exact optima: {args.domain}")
+    table.add_column("variant")
+    table.add_column("optimal mean return", justify="right")
+    table.add_column("note")
+    for name, result in results.items():
+        note = "upper bound: the redraw phase is hidden" if result["hidden_phase"] else ""
+        table.add_row(name, f"{result['optimal_mean_return']:.4f}", note)
+    Console().print(table)
+    return 0
+
+
 def main(argv: Sequence[str] | None = None) -> int:
     """Entry point of the console script; returns the exit status."""
     parser = build_parser()
     args = parser.parse_args(argv)
     try:
         status: int = args.handler(args)
-    except (ValueError, OSError) as error:
+    except (ValueError, OSError, checkpoint.CheckpointError) as error:
         print(f"taskhier {args.command}: error: {error}", file=sys.stderr)
         return 2
     return status

@@ -1,0 +1,68 @@
+"""Learning curves over seeds with 95 % confidence bands (matplotlib, written to PNG)."""
+
+from __future__ import annotations
+
+import math
+import statistics
+from collections.abc import Sequence
+from pathlib import Path
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt
+
+Curve = Sequence[tuple[int, float]]
+
+
+def band(curves: Sequence[Curve]) -> tuple[list[int], list[float], list[float]]:
+    """Steps, mean and 95 % half-width at the evaluation points all curves share."""
+    common = sorted(set.intersection(*(set(s for s, _ in c) for c in curves))) if curves else []
+    by_seed = [dict(c) for c in curves]
+    means, halves = [], []
+    for step in common:
+        values = [d[step] for d in by_seed]
+        means.append(statistics.fmean(values))
+        spread = statistics.stdev(values) if len(values) > 1 else 0.0
+        halves.append(1.96 * spread / math.sqrt(len(values)))
+    return common, means, halves
+
+
+def plot_curves(
+    series: dict[str, Sequence[Curve]],
+    path: str | Path,
+    *,
+    title: str,
+    optimum: float | None = None,
+    ylim: tuple[float, float] | None = None,
+) -> Path:
+    """One line per label (mean over seeds) with its band; a dashed line at the optimum."""
+    figure, axes = plt.subplots(figsize=(7, 4.2))
+    for label, curves in series.items():
+        steps, means, halves = band(curves)
+        if not steps:
+            continue
+        line = axes.plot(steps, means, label=f"{label} ({len(curves)} seeds)")[0]
+        low = [m - h for m, h in zip(means, halves, strict=True)]
+        high = [m + h for m, h in zip(means, halves, strict=True)]
+        axes.fill_between(steps, low, high, color=line.get_color(), alpha=0.2)
+    if optimum is not None:
+        axes.axhline(
+            optimum,
+            color="black",
+            linestyle="--",
+            linewidth=1,
+            label=f"exact optimum {optimum:.2f}",
+        )
+    axes.set_xlabel("primitive steps")
+    axes.set_ylabel("greedy mean return")
+    axes.set_title(title)
+    if ylim is not None:
+        axes.set_ylim(*ylim)
+    axes.grid(alpha=0.3)
+    axes.legend(loc="lower right")
+    figure.tight_layout()
+    target = Path(path)
+    figure.savefig(target, dpi=110)
+    plt.close(figure)
+    return target
