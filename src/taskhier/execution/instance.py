@@ -159,6 +159,7 @@ class Instance:
                 else plans.setdefault(NULL, NullPlan(self, NULL))
             )
             return lambda: only
+
         def unknown(action: Any) -> ExecutionError:
             return ExecutionError(
                 f"{self.path}: policy chose {action!r} in state {self.state!r}, which is not "
