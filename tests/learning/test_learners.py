@@ -55,7 +55,7 @@ def test_maxq_decomposed_values_equal_the_exact_values() -> None:
 
 def walk_context(learner: HierarchicalLearner, target: str) -> Context:
     for ref in learner.root.actions:
-        if ref.context.params == (("target", target),):
+        if ("target", target) in ref.context.params:
             return ref.context
     raise AssertionError(target)
 

@@ -2,12 +2,11 @@
 
 from __future__ import annotations
 
-from collections.abc import Mapping, Sequence
+from collections.abc import Mapping
 from typing import Any
 
 import numpy as np
 
-from taskhier.core.actions import Primitive
 from taskhier.learning.exploration import EpsilonGreedy, Exploration, greedy_index
 from taskhier.learning.graph import Context, compile_graph, is_learned
 from taskhier.learning.problem import Problem
@@ -41,9 +40,12 @@ class FlatQLearner:
         hierarchy = Hierarchy(problem.flat, sensors=problem.hierarchy.sensors)
         self.nodes = compile_graph(hierarchy, is_learned)
         self.node = self.nodes[problem.flat.name]
-        self.actions: Sequence[Primitive] = [
-            a.action for a in self.node.actions if isinstance(a.action, Primitive)
-        ]
+        self.actions = [a for a in self.node.actions if a.primitive]
+        if len(self.actions) != len(self.node.actions):
+            raise ValueError(
+                f"flat module {problem.flat.name!r} may only take primitive or joint primitive "
+                "actions"
+            )
         self.table = ValueTable("Q[flat]")
         self.env = problem.make_env()
         self.env_seed = seed
@@ -58,7 +60,7 @@ class FlatQLearner:
 
     def greedy(self, node: Any, ctx: Context, sensors: Mapping[str, Any]) -> Any:
         values = self._values(self.node.state_of(sensors))
-        return self.node.actions[greedy_index(values)]
+        return self.actions[greedy_index(values)]
 
     def run_episode(self, max_steps: int | None = None) -> tuple[float, int]:
         """One learning episode; returns (return, primitive steps)."""
@@ -70,7 +72,7 @@ class FlatQLearner:
             index = self.exploration.pick("flat", self._values(state), self.rng)
             action = self.actions[index]
             obs, reward, terminated, truncated, _ = self.env.step(
-                self.problem.encode({action.effector: action.value})
+                self.problem.encode(action.command(state))
             )
             self.steps += 1
             after = self.node.state_of(self.problem.sensors(obs))

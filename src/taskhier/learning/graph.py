@@ -10,7 +10,7 @@ from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field
 from typing import Any
 
-from taskhier.core.actions import Action, Invoke, Null, Primitive
+from taskhier.core.actions import Action, Concurrent, Invoke, Null, Primitive, Scheme
 from taskhier.core.errors import HierarchyError
 from taskhier.core.exits import Exit
 from taskhier.core.hierarchy import Hierarchy
@@ -28,24 +28,48 @@ class Context:
 
     @classmethod
     def of(cls, call: Invoke | None) -> Context:
+        """The context of an invocation; its key holds the params and a description of the
+        goal, so invocations with equal params and goals share values."""
         if call is None:
             return cls()
-        return cls(tuple(sorted(call.params.items())), call.goal)
+        params = tuple(sorted(call.params.items()))
+        goal = call.goal
+        if goal is not None:
+            when = goal.when
+            shown = getattr(when, "__name__", "goal") if callable(when) else when
+            params += (("goal", (shown, None if goal.action is None else goal.action.name)),)
+        return cls(params, goal)
 
 
 @dataclass
 class ActionRef:
-    """A module's action as learners index it."""
+    """A module's action as learners index it.
+
+    A unitary action has a `child`; a concurrent action has `parts` (children, each with its
+    context) and a `scheme`; `leaves` are the primitives it issues itself (a ⊗ of primitives
+    is a joint primitive action).
+    """
 
     index: int
     action: Action
     name: str
     child: Node | None = None
     context: Context = Context()
+    parts: tuple[tuple[Node, Context], ...] = ()
+    scheme: Scheme | None = None
+    leaves: tuple[Primitive, ...] = ()
 
     @property
     def primitive(self) -> bool:
-        return self.child is None
+        return self.child is None and not self.parts
+
+    def command(self, state: Any) -> dict[str, Any]:
+        """The joint command of a primitive, null or all-primitive concurrent action."""
+        out: dict[str, Any] = {}
+        for leaf in self.leaves:
+            value = leaf.value
+            out[leaf.effector] = value(state) if callable(value) else value
+        return out
 
 
 @dataclass
@@ -137,22 +161,53 @@ def compile_graph(hierarchy: Hierarchy, learned: Callable[[Module], bool]) -> di
         nodes[name] = Node(module, state_function(hierarchy, module), learned(module))
     for node in nodes.values():
         for index, action in enumerate(node.module.actions):
-            if isinstance(action, Invoke):
-                child = nodes[hierarchy.resolve(action).name]
-                ref = ActionRef(index, action, action.name, child, Context.of(action))
-            elif isinstance(action, Primitive | Null):
-                ref = ActionRef(index, action, action.name)
-            else:
-                raise HierarchyError(
-                    f"module {node.name!r}: learning supports primitive and unitary actions; "
-                    f"{action.name} is {action.kind}"
-                )
+            ref = _action_ref(hierarchy, nodes, node, index, action)
             node.actions.append(ref)
             node.by_action[action] = ref
         for ex in node.module.exits:
             if ex.action is not None and ex.action not in node.by_action:
-                node.by_action[ex.action] = ActionRef(len(node.actions), ex.action, ex.action.name)
+                node.by_action[ex.action] = _leaf_ref(len(node.actions), ex.action)
+    for node in nodes.values():
+        for ref in node.actions:
+            invoked = ref.parts if ref.child is None else ((ref.child, ref.context),)
+            for child, ctx in invoked:
+                goal = ctx.goal
+                if goal is not None and goal.action is not None:
+                    child.by_action.setdefault(goal.action, _leaf_ref(-1, goal.action))
     return nodes
+
+
+def _leaf_ref(index: int, action: Action) -> ActionRef:
+    leaves = (action,) if isinstance(action, Primitive) else ()
+    return ActionRef(index, action, action.name, leaves=leaves)
+
+
+def _action_ref(
+    hierarchy: Hierarchy, nodes: dict[str, Node], node: Node, index: int, action: Action
+) -> ActionRef:
+    if isinstance(action, Invoke):
+        child = nodes[hierarchy.resolve(action).name]
+        return ActionRef(index, action, action.name, child, Context.of(action))
+    if isinstance(action, Primitive | Null):
+        return _leaf_ref(index, action)
+    if isinstance(action, Concurrent):
+        leaves = tuple(p for p in action.parts if isinstance(p, Primitive))
+        parts = []
+        for invoke in action.invokes():
+            child = nodes[hierarchy.resolve(invoke).name]
+            if any(not isinstance(a, Primitive | Null) for a in child.module.actions):
+                raise HierarchyError(
+                    f"module {node.name!r}: learning runs the children of {action.name} in "
+                    f"lockstep, so {child.name!r} may only take primitive or null actions"
+                )
+            parts.append((child, Context.of(invoke)))
+        return ActionRef(
+            index, action, action.name, parts=tuple(parts), scheme=action.scheme, leaves=leaves
+        )
+    raise HierarchyError(
+        f"module {node.name!r}: learning supports primitive, unitary and concurrent actions; "
+        f"{action.name} is {action.kind}"
+    )
 
 
 def is_learned(module: Module) -> bool:

@@ -20,7 +20,7 @@ from typing import Any
 
 import numpy as np
 
-from taskhier.core.actions import Primitive
+from taskhier.core.actions import Scheme
 from taskhier.core.errors import ExecutionError
 from taskhier.learning.exploration import EpsilonGreedy, Exploration, greedy_index
 from taskhier.learning.graph import ActionRef, Context, Node, compile_graph, is_learned
@@ -71,6 +71,7 @@ class HierarchicalLearner:
         self.env = problem.make_env()
         self.env_seed = seed
         self.sensors: dict[str, Any] = {}
+        self.info: dict[str, Any] = {}
         self.terminated = False
         self.truncated = False
         self.steps = 0
@@ -99,9 +100,22 @@ class HierarchicalLearner:
         table = self.internal.get(node.name) if internal else None
         table = table or self.completion[node.name]
         completion = table.get(self._ckey(node, ctx, ref, state))
+        if ref.parts:
+            return self.concurrent_value(ref, sensors) + completion
         if ref.child is None:
             return self.leaf_value(node, ref, state) + completion
         return self.value(ref.child, ref.context, sensors) + completion
+
+    def concurrent_value(self, ref: ActionRef, sensors: Mapping[str, Any]) -> float:
+        """V(⊗, s) from the children's values: their sum with independent rewards; with a
+        common reward the slowest child's (ALL) or the fastest child's (ANY, CONTINUE).
+
+        With stochastic durations the min/max of expected values only approximates the
+        value of the min/max duration."""
+        values = [self.value(child, cctx, sensors) for child, cctx in ref.parts]
+        if all(child.name in self.problem.reward_channels for child, _ in ref.parts):
+            return sum(values)
+        return min(values) if ref.scheme is Scheme.ALL else max(values)
 
     def value(self, node: Node, ctx: Context, sensors: Mapping[str, Any]) -> float:
         """V(i, s) = max over i's eligible actions of Q(i, s, a) (external values)."""
@@ -109,24 +123,38 @@ class HierarchicalLearner:
         found = self._memo.get(key)
         if found is not None:
             return found
-        refs = self.eligible(node, ctx, sensors)
-        if not node.learned:
-            state = node.state_of(sensors)
-            choice = node.fixed_choice(state, ctx, None)
-            best = self.action_value(node, ctx, choice, sensors, internal=False)
-        else:
-            best = max(self.action_value(node, ctx, r, sensors, internal=False) for r in refs)
+        refs = self.options(node, ctx, sensors)
+        best = max(self.action_value(node, ctx, r, sensors, internal=False) for r in refs)
         self._memo[key] = best
         return best
+
+    def options(self, node: Node, ctx: Context, sensors: Mapping[str, Any]) -> list[ActionRef]:
+        """What the module may do in this state: its exit action when an exit with an action
+        holds (forced), a hand-coded module's own choice, else the eligible actions."""
+        state = node.state_of(sensors)
+        ex = node.exit_in(ctx, state)
+        if ex is not None and ex.action is not None:
+            return [node.by_action[ex.action]]
+        if not node.learned:
+            return [node.fixed_choice(state, ctx, None)]
+        return self.eligible(node, ctx, sensors)
 
     def eligible(self, node: Node, ctx: Context, sensors: Mapping[str, Any]) -> list[ActionRef]:
         """Actions that may be started: not a child whose termination already holds."""
         out = []
+        allowed = node.module.available
+        offered = None if allowed is None else allowed(node.state_of(sensors))
         for ref in node.actions:
+            if offered is not None and ref.action not in offered:
+                continue
             child = ref.child
             if child is not None:
                 ex = child.exit_in(ref.context, child.state_of(sensors))
                 if ex is not None and ex.action is None:
+                    continue
+            if ref.parts:
+                ended = [self._ended_at_once(c, cctx, sensors) for c, cctx in ref.parts]
+                if all(ended) or (ref.scheme is not Scheme.ALL and any(ended)):
                     continue
             out.append(ref)
         if not out:
@@ -136,12 +164,17 @@ class HierarchicalLearner:
             )
         return out
 
+    @staticmethod
+    def _ended_at_once(node: Node, ctx: Context, sensors: Mapping[str, Any]) -> bool:
+        ex = node.exit_in(ctx, node.state_of(sensors))
+        return ex is not None and ex.action is None
+
     def greedy(self, node: Node, ctx: Context, sensors: Mapping[str, Any]) -> ActionRef:
         """The greedy action of a learned module (internal values)."""
         key = (node.name, ctx.params, tuple(sensors.values()))
         found = self._greedy_memo.get(key)
         if found is None:
-            refs = self.eligible(node, ctx, sensors)
+            refs = self.options(node, ctx, sensors)
             values = [self.action_value(node, ctx, r, sensors, internal=True) for r in refs]
             found = self._greedy_memo[key] = refs[greedy_index(values)]
         return found
@@ -161,18 +194,18 @@ class HierarchicalLearner:
         values = [self.action_value(node, ctx, r, sensors, internal=True) for r in refs]
         return refs[self.exploration.pick(node.name, values, self.rng)]
 
-    def _step(self, ref: ActionRef, state: Any) -> float:
-        action = ref.action
-        command: dict[str, Any] = {}
-        if isinstance(action, Primitive):
-            value = action.value
-            command[action.effector] = value(state) if callable(value) else value
-        obs, reward, terminated, truncated, _ = self.env.step(self.problem.encode(command))
+    def _step(self, command: Mapping[str, Any]) -> float:
+        obs, reward, terminated, truncated, info = self.env.step(self.problem.encode(command))
         self.sensors = self.problem.sensors(obs)
+        self.info = info
         self.terminated = bool(terminated)
         self.truncated = bool(truncated)
         self.steps += 1
         return float(reward)
+
+    def _channel(self, node: Node, reward: float) -> float:
+        channel = self.problem.reward_channels.get(node.name)
+        return reward if channel is None else float(self.info["rewards"][channel])
 
     def _ancestor_done(self, stack: tuple[Frame, ...]) -> bool:
         for node, ctx in stack:
@@ -197,12 +230,11 @@ class HierarchicalLearner:
                 break
             forced = ex.action if ex is not None else None
             ref = node.by_action[forced] if forced is not None else self._choose(node, ctx, call)
-            if ref.child is None:
-                reward = self._step(ref, state)
-                if self.method == "maxq":
-                    key = self.abstraction.leaf_key(node.name, ref.name, state)
-                    self.leaves[node.name].update(key, reward, self.alpha)
-                    self.clear_memo()
+            if ref.parts:
+                child_seq, child_reward, child_steps = self._run_concurrent(ref, inner)
+            elif ref.child is None:
+                reward = self._step(ref.command(state))
+                self._learn_leaf(node, ref, state, reward)
                 child_seq, child_reward, child_steps = [before], reward, 1
             else:
                 child_seq, child_reward, child_steps = self._run(
@@ -220,6 +252,59 @@ class HierarchicalLearner:
             if ex is not None:
                 break
         self.exploration.subtask_ended(node.name)
+        return seq, total, duration
+
+    def _learn_leaf(self, node: Node, ref: ActionRef, state: Any, reward: float) -> None:
+        if self.method == "maxq":
+            key = self.abstraction.leaf_key(node.name, ref.name, state)
+            self.leaves[node.name].update(key, reward, self.alpha)
+            self.clear_memo()
+
+    def _run_concurrent(
+        self, ref: ActionRef, stack: tuple[Frame, ...]
+    ) -> tuple[list[dict[str, Any]], float, int]:
+        """Run a ⊗'s children in lockstep under its scheme; each learns from its own steps."""
+        seq: list[dict[str, Any]] = []
+        total = 0.0
+        duration = 0
+        parts = ref.parts
+        every = ref.scheme is Scheme.ALL
+        while not (self.terminated or self.truncated) and not self._ancestor_done(stack):
+            before = self.sensors
+            states = [child.state_of(before) for child, _ in parts]
+            exits = [c.exit_in(cctx, st) for (c, cctx), st in zip(parts, states, strict=True)]
+            at_exit = [ex is not None for ex in exits]
+            if every and all(at_exit) and all(ex.action is None for ex in exits if ex):
+                break
+            if not every and any(ex is not None and ex.action is None for ex in exits):
+                break
+            final = all(at_exit) if every else any(at_exit)
+            chosen: list[ActionRef | None] = []
+            for (child, cctx), ex in zip(parts, exits, strict=True):
+                if ex is not None and (final or not every):
+                    chosen.append(None if ex.action is None else child.by_action[ex.action])
+                elif ex is not None:
+                    chosen.append(None)
+                else:
+                    chosen.append(self._choose(child, cctx, None))
+            command = ref.command(before)
+            for kid, st in zip(chosen, states, strict=True):
+                if kid is not None:
+                    command.update(kid.command(st))
+            reward = self._step(command)
+            for (child, cctx), kid, st, ended in zip(parts, chosen, states, at_exit, strict=True):
+                if kid is None:
+                    continue
+                own = self._channel(child, reward)
+                self._learn_leaf(child, kid, st, own)
+                self._learn(child, cctx, kid, [before], own, 1, ended or self.terminated)
+            total += (self.gamma**duration) * reward
+            duration += 1
+            seq.append(before)
+            if final:
+                break
+        for child, _ in parts:
+            self.exploration.subtask_ended(child.name)
         return seq, total, duration
 
     def _ends(self, node: Node, ctx: Context, stack: tuple[Frame, ...]) -> bool:
@@ -241,16 +326,12 @@ class HierarchicalLearner:
         after = self.sensors
         gamma = self.gamma
         if self.method == "smdp":
-            if ended:
-                future = 0.0
-            elif node.learned:
+            future = 0.0
+            if not ended:
                 future = max(
                     self.action_value(node, ctx, r, after, True)
-                    for r in self.eligible(node, ctx, after)
+                    for r in self.options(node, ctx, after)
                 )
-            else:
-                choice = node.fixed_choice(node.state_of(after), ctx, None)
-                future = self.action_value(node, ctx, choice, after, True)
             key = (node.state_of(seq[0]), ctx.params, ref.name)
             self.q[node.name].update(key, reward + gamma**steps * future, self.alpha)
             self.clear_memo()
@@ -258,12 +339,9 @@ class HierarchicalLearner:
         pseudo = self.problem.pseudo_rewards.get(node.name)
         if ended:
             external = 0.0
-            internal = pseudo(node.state_of(after)) if pseudo is not None else 0.0
+            internal = pseudo(node.state_of(after), ctx.goal) if pseudo is not None else 0.0
         else:
-            if node.learned:
-                best = self.greedy(node, ctx, after)
-            else:
-                best = node.fixed_choice(node.state_of(after), ctx, None)
+            best = self.greedy(node, ctx, after)
             external = self.action_value(node, ctx, best, after, internal=False)
             internal = self.action_value(node, ctx, best, after, internal=True)
         starts = list(enumerate(reversed(seq), 1)) if self.all_states else [(steps, seq[0])]

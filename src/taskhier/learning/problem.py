@@ -8,6 +8,7 @@ from typing import Any, Protocol
 
 import gymnasium as gym
 
+from taskhier.core.exits import Exit
 from taskhier.core.hierarchy import Hierarchy
 from taskhier.core.module import Module
 
@@ -49,8 +50,11 @@ class Problem:
       variables; `encode(command)` turns the engine's joint command into an env action.
     - `starts` are the start states used for evaluation, put in place by `place(env, start)`
       after a reset (it returns the observation).
-    - `pseudo_rewards` maps module names to R̃(state) given when the module terminates.
+    - `pseudo_rewards` maps module names to R̃(state, goal) given when the module terminates
+      (in the MAXQ internal values only), e.g. a penalty for ending anywhere but the goal.
     - `deterministic` means one greedy episode per start state evaluates a policy exactly.
+    - `reward_channels` maps modules to their own reward, `info["rewards"][channel]`, for
+      concurrent children with independent rewards (their values then add up).
     """
 
     name: str
@@ -61,7 +65,8 @@ class Problem:
     starts: Sequence[Any]
     place: Callable[[gym.Env[Any, Any], Any], Any]
     abstraction: Abstraction = field(default_factory=NoAbstraction)
-    pseudo_rewards: Mapping[str, Callable[[Any], float]] = field(default_factory=dict)
+    pseudo_rewards: Mapping[str, Callable[[Any, Exit | None], float]] = field(default_factory=dict)
+    reward_channels: Mapping[str, str] = field(default_factory=dict)
     gamma: float = 1.0
     deterministic: bool = True
     optimum: float | None = None

@@ -1,0 +1,280 @@
+"""The four-room house as a learning problem, with concurrent X ⊗ Y actions.
+
+The House learns which concurrent goal to choose in each room: it is offered the ⊗ actions
+that lead through that room's doorways (and, in the upper-left room, out of the house); X and
+Y learn to reach the goals they are given. Two baselines share the environment: flat Q over
+the nine joint moves, and a House without concurrency that invokes X and Y one at a time.
+Exact values come from dynamic programming over the same dynamics.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Hashable, Mapping
+from typing import Any
+
+import gymnasium as gym
+
+from taskhier.core.actions import NULL, Action, Concurrent, Invoke, Primitive, Scheme
+from taskhier.core.exits import Exit
+from taskhier.core.hierarchy import Hierarchy
+from taskhier.core.module import Module
+from taskhier.domains.fourroom.env import ROOM, SIZE, FourRoomEnv, blocked_x, blocked_y
+from taskhier.domains.fourroom.hierarchy import DOWN, LEFT, RIGHT, ROOMS, UP
+from taskhier.learning.policy import LearnedPolicy
+from taskhier.learning.problem import Problem
+
+Goal = tuple[int, Action]
+
+#: Per room, the (x goal, y goal) pairs of its doorway actions; the upper-left one leaves.
+DOORWAYS: dict[str, tuple[tuple[Goal, Goal], ...]] = {
+    "lower-left": (((2, NULL), (4, UP)), ((4, RIGHT), (2, NULL))),
+    "lower-right": (((7, NULL), (4, UP)), ((5, LEFT), (2, NULL))),
+    "upper-right": (((5, LEFT), (7, NULL)), ((7, NULL), (5, DOWN))),
+    "upper-left": (((2, NULL), (9, UP)), ((2, NULL), (5, DOWN)), ((4, RIGHT), (7, NULL))),
+}
+CELLS = [(x, y) for x in range(SIZE) for y in range(SIZE)]
+
+
+def _reach(target: int) -> Callable[[int], bool]:
+    """A goal condition: at `target`, or out of the target's half of the house.
+
+    Leaving the half (only exploration does) ends the child at once instead of leaving it
+    pushing into a wall, which its one-coordinate state could not see.
+    """
+
+    def reached(position: int) -> bool:
+        return position == target or position // ROOM != target // ROOM
+
+    reached.__name__ = f"{target}|out"
+    reached.target = target  # type: ignore[attr-defined]
+    return reached
+
+
+def off_target(position: int, goal: Exit | None) -> float:
+    """Pseudo-reward: ending anywhere but the goal's target costs the child −100 (in its
+    internal values only), so it learns not to leave its half of the house on purpose."""
+    target = getattr(goal.when, "target", None) if goal is not None else None
+    return 0.0 if target is None or position == target else -100.0
+
+
+def _only_at(target: int, action: Action) -> Action:
+    """The goal's exit action, taken only at the target (out of the half it stays put)."""
+    if not isinstance(action, Primitive):
+        return action
+    value = action.value
+    return Primitive(
+        action.effector, lambda pos: value if pos == target else 0, name=f"{action.name}@{target}"
+    )
+
+
+def _goal(target: int, action: Action) -> Exit:
+    return Exit(_reach(target), _only_at(target, action))
+
+
+def _goals(options: tuple[Goal, Goal]) -> tuple[tuple[Any, Action | None], ...]:
+    return tuple((g.when, g.action) for g in (_goal(v, a) for v, a in options))
+
+
+def _axis(name: str, sensor: str, lower: Primitive, higher: Primitive) -> Module:
+    return Module(
+        name,
+        inputs=(sensor,),
+        partition=lambda v: v // ROOM,
+        actions=(lower, higher, NULL),
+        policy=LearnedPolicy(),
+    )
+
+
+def _room(cell: tuple[int, int]) -> str:
+    return ROOMS[cell[0] // ROOM, cell[1] // ROOM]
+
+
+def concurrent_house(scheme: Scheme | str = Scheme.ALL) -> Hierarchy:
+    """House (learned) → X ⊗ Y (learned); in each room the doorway actions are on offer.
+
+    The House's state is the cell; `FourRoomAbstraction` keys its values by room."""
+    x_axis, y_axis = _axis("X", "x", LEFT, RIGHT), _axis("Y", "y", DOWN, UP)
+    offered = {
+        room: tuple(
+            Concurrent(x_axis, y_axis, scheme=scheme, exit=_goals(goals)) for goals in options
+        )
+        for room, options in DOORWAYS.items()
+    }
+    house = Module(
+        "House",
+        inputs=("x", "y"),
+        actions=tuple(a for actions in offered.values() for a in actions),
+        available=lambda cell: offered[_room(cell)],
+        policy=LearnedPolicy(),
+    )
+    return Hierarchy(house, sensors=("x", "y"))
+
+
+def sequential_house() -> Hierarchy:
+    """The baseline without concurrency: House invokes X or Y alone, with the goals of its
+    room's doorways; its state is the cell, since it must know which axis is done."""
+    x_axis, y_axis = _axis("X", "x", LEFT, RIGHT), _axis("Y", "y", DOWN, UP)
+    offered: dict[str, list[Invoke]] = {}
+    made: dict[tuple[str, Goal], Invoke] = {}
+    for room, options in DOORWAYS.items():
+        for gx, gy in options:
+            for axis, goal in ((x_axis, gx), (y_axis, gy)):
+                key = (axis.name, goal)
+                if key not in made:
+                    made[key] = Invoke(axis, _goal(*goal))
+                if made[key] not in offered.setdefault(room, []):
+                    offered[room].append(made[key])
+    house = Module(
+        "House",
+        inputs=("x", "y"),
+        actions=tuple(made.values()),
+        available=lambda cell: offered[_room(cell)],
+        policy=LearnedPolicy(),
+    )
+    return Hierarchy(house, sensors=("x", "y"))
+
+
+class FourRoomAbstraction:
+    """The House's completion values depend only on the room under ALL, where every ⊗ ends
+    at a doorway (a funnel); under ANY and CONTINUE a ⊗ can end anywhere in the room, so
+    they keep the cell. X's and Y's values depend on their own coordinate and goal."""
+
+    def __init__(self, scheme: Scheme | str, sequential: bool = False) -> None:
+        self.by_room = Scheme(scheme) is Scheme.ALL and not sequential
+
+    def completion_key(
+        self, module: str, params: tuple[Any, ...], action: str, state: Any
+    ) -> Hashable:
+        if module == "House":
+            return (_room(state) if self.by_room else state, action)
+        return (state, params, action)
+
+    def leaf_key(self, module: str, action: str, state: Any) -> Hashable:
+        return (state, action)
+
+
+def flat_house() -> Module:
+    """One module over the nine joint moves (x and y at once)."""
+    moves = []
+    for dx in (-1, 0, 1):
+        for dy in (-1, 0, 1):
+            moves.append(Concurrent(Primitive("x", dx), Primitive("y", dy)))
+    return Module("Flat", inputs=("x", "y"), actions=tuple(moves), policy=LearnedPolicy())
+
+
+def fourroom_problem(structure: str = "concurrent", scheme: Scheme | str = "all") -> Problem:
+    """`structure` is "concurrent" (House → X ⊗ Y) or "sequential" (no concurrency)."""
+    if structure == "concurrent":
+        hierarchy = concurrent_house(scheme)
+    elif structure == "sequential":
+        hierarchy = sequential_house()
+    else:
+        raise ValueError(f"structure must be concurrent or sequential, got {structure!r}")
+    return Problem(
+        name=f"fourroom-{structure}",
+        hierarchy=hierarchy,
+        make_env=lambda: FourRoomEnv(max_steps=200),
+        sensors=_sensors,
+        encode=_encode,
+        starts=CELLS,
+        place=_place,
+        abstraction=FourRoomAbstraction(scheme, sequential=structure == "sequential"),
+        optimum=optimal_mean_return(),
+        flat=flat_house(),
+        pseudo_rewards={"X": off_target, "Y": off_target},
+    )
+
+
+def _encode(command: Mapping[str, Any]) -> Any:
+    return FourRoomEnv.encode(dict(command))
+
+
+def _sensors(obs: Any) -> dict[str, int]:
+    return {"x": int(obs[0]), "y": int(obs[1])}
+
+
+def _place(env: gym.Env[Any, Any], start: tuple[int, int]) -> Any:
+    env.unwrapped.position = start  # type: ignore[attr-defined]
+    return start
+
+
+def move(cell: tuple[int, int], dx: int, dy: int) -> tuple[tuple[int, int], bool]:
+    """The environment's dynamics: x first, then y; True when the robot leaves the house."""
+    x, y = cell
+    if not blocked_x(x, y, dx):
+        x += dx
+    if not blocked_y(x, y, dy):
+        y += dy
+    return (x, y), y == SIZE
+
+
+def optimal_values() -> dict[tuple[int, int], float]:
+    """Exact optimal return (−steps to leave, joint moves) of every cell, by value iteration."""
+    value = dict.fromkeys(CELLS, 0.0)
+    while True:
+        changed = False
+        for cell in CELLS:
+            best = max(
+                -1.0 + (0.0 if out else value[nxt])
+                for dx in (-1, 0, 1)
+                for dy in (-1, 0, 1)
+                for nxt, out in [move(cell, dx, dy)]
+            )
+            if best != value[cell]:
+                value[cell], changed = best, True
+        if not changed:
+            return value
+
+
+def optimal_mean_return() -> float:
+    """The exact optimum averaged over the 100 start cells."""
+    values = optimal_values()
+    return sum(values.values()) / len(values)
+
+
+def hierarchy_values(scheme: Scheme | str) -> dict[tuple[int, int], float]:
+    """Exact optimal values *within* the concurrent hierarchy under one scheme: the House
+    chooses among its rooms' doorway actions, and each ⊗ runs X and Y straight to their goals
+    (CONTINUE is taken as ANY, as the learner runs it)."""
+    every = Scheme(scheme) is Scheme.ALL
+    outcome: dict[tuple[tuple[int, int], int], tuple[float, tuple[int, int], bool]] = {}
+    for cell in CELLS:
+        room = ROOMS[cell[0] // ROOM, cell[1] // ROOM]
+        for index, goals in enumerate(DOORWAYS[room]):
+            outcome[cell, index] = _run_goals(cell, goals, every)
+    value = dict.fromkeys(CELLS, -1e9)
+    for _ in range(200):
+        for cell in CELLS:
+            room = ROOMS[cell[0] // ROOM, cell[1] // ROOM]
+            value[cell] = max(
+                reward + (0.0 if out else value[nxt])
+                for i in range(len(DOORWAYS[room]))
+                for reward, nxt, out in [outcome[cell, i]]
+            )
+    return value
+
+
+def _run_goals(
+    cell: tuple[int, int], goals: tuple[Goal, Goal], every: bool
+) -> tuple[float, tuple[int, int], bool]:
+    (gx, ax), (gy, ay) = goals
+    reward = 0.0
+    for _ in range(4 * SIZE):
+        x, y = cell
+        at_x, at_y = x == gx, y == gy
+        final = (at_x and at_y) if every else (at_x or at_y)
+        dx = _step_to(x, gx, ax, at_x, final, every)
+        dy = _step_to(y, gy, ay, at_y, final, every)
+        cell, out = move(cell, dx, dy)
+        reward -= 1.0
+        if out or final:
+            return reward, cell, out
+    return reward, cell, False
+
+
+def _step_to(v: int, goal: int, exit_action: Action, at: bool, final: bool, every: bool) -> int:
+    if at:
+        if final or not every:
+            return int(exit_action.value) if isinstance(exit_action, Primitive) else 0
+        return 0
+    return 1 if v < goal else -1
