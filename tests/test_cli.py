@@ -133,3 +133,23 @@ def test_solve_reports_the_exact_optima(capsys: pytest.CaptureFixture[str]) -> N
     assert data["dietterich"]["optimal_mean_return"] == pytest.approx(6.93)
     assert main(["solve", "taxi", "--variant", "snowy"]) == 2
     assert "unknown taxi variant 'snowy'" in capsys.readouterr().err
+
+
+def test_learn_knows_the_concurrent_domains(capsys: pytest.CaptureFixture[str]) -> None:
+    args = [
+        "learn",
+        "twoagent",
+        "--steps",
+        "2000",
+        "--eval-every",
+        "1000",
+        "--alpha",
+        "0.5",
+        "--json",
+    ]
+    assert main(args) == 0
+    data = json.loads(capsys.readouterr().out)
+    assert data["optimum"] == pytest.approx(-6.5)
+    assert data["config"]["variant"] == "default"
+    assert main(["learn", "fourroom", "--variant", "diagonal"]) == 2
+    assert "unknown fourroom variant 'diagonal'" in capsys.readouterr().err

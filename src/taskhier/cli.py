@@ -19,10 +19,8 @@ from taskhier.core.hierarchy import Hierarchy
 from taskhier.domains.fourroom.env import FourRoomEnv
 from taskhier.domains.fourroom.hierarchy import build_house
 from taskhier.domains.fourroom.run import run_episode
-from taskhier.domains.taxi.env import VARIANTS, variant
+from taskhier.domains.learning_domains import DOMAINS
 from taskhier.domains.taxi.hierarchy import build_taxi
-from taskhier.domains.taxi.model import optimal_mean_return
-from taskhier.domains.taxi.problem import taxi_problem
 from taskhier.execution.trace import TickRecord, TraceWriter, read_trace
 from taskhier.learning import checkpoint
 from taskhier.learning.experiment import (
@@ -34,17 +32,12 @@ from taskhier.learning.experiment import (
     save_progress,
     train,
 )
-from taskhier.learning.problem import Problem
 from taskhier.viz.dot import hierarchy_to_dot
 from taskhier.viz.plots import plot_curves
 from taskhier.viz.terminal import print_tick
 
 #: Hierarchies that `taskhier graph NAME` can draw.
 GRAPHS: dict[str, Callable[[], Hierarchy]] = {"fourroom": build_house, "taxi": build_taxi}
-#: Domains that `taskhier learn` and `solve` know: (variant, abstraction) → problem.
-LEARNING_DOMAINS: dict[str, Callable[[str, bool], Problem]] = {"taxi": taxi_problem}
-#: Exact optimal mean return of each learning domain's variant.
-OPTIMA: dict[str, Callable[[str], float]] = {"taxi": optimal_mean_return}
 
 
 def _cell(text: str) -> int:
@@ -181,11 +174,14 @@ def _add_learning_commands(commands: Any) -> None:
         "--eval-every primitive steps (exact mean over the start states where the domain is "
         "deterministic), and print a summary against the exact optimum.",
     )
-    learn.add_argument("domain", choices=sorted(LEARNING_DOMAINS), help="which domain")
+    learn.add_argument("domain", choices=sorted(DOMAINS), help="which domain")
     learn.add_argument(
         "--variant",
-        default="dry",
-        help="domain variant (taxi: " + ", ".join(VARIANTS) + "; default: dry)",
+        help="domain variant (taxi: "
+        + ", ".join(DOMAINS["taxi"].variants)
+        + "; fourroom: "
+        + ", ".join(DOMAINS["fourroom"].variants)
+        + "; default: the first)",
     )
     learn.add_argument(
         "--method",
@@ -270,7 +266,7 @@ def _add_learning_commands(commands: Any) -> None:
         description="Solve a domain exactly (value iteration, undiscounted) and print the "
         "optimal mean return over its start states.",
     )
-    solve.add_argument("domain", choices=sorted(LEARNING_DOMAINS), help="which domain")
+    solve.add_argument("domain", choices=sorted(DOMAINS), help="which domain")
     solve.add_argument(
         "--variant",
         action="append",
@@ -361,7 +357,9 @@ def _run_show(args: argparse.Namespace) -> int:
 def _run_learn(args: argparse.Namespace) -> int:
     if args.resume and args.checkpoint is None:
         raise ValueError("--resume needs --checkpoint FILE")
-    variant(args.variant)
+    domain = DOMAINS[args.domain]
+    args.variant = args.variant or domain.variants[0]
+    domain.check(args.domain, args.variant)
     config = RunConfig(
         domain=args.domain,
         variant=args.variant,
@@ -408,7 +406,7 @@ def _run_learn(args: argparse.Namespace) -> int:
                 if args.checkpoint is not None:
                     save_progress(args.checkpoint, config, finished, result, state)
 
-            problem = LEARNING_DOMAINS[args.domain](args.variant, args.abstraction)
+            problem = domain.make(args.variant, args.abstraction)
             try:
                 result = train(
                     config,
@@ -425,7 +423,7 @@ def _run_learn(args: argparse.Namespace) -> int:
             finished.append(result)
             if args.checkpoint is not None:
                 save_progress(args.checkpoint, config, finished, None, None)
-    summary = Summary(config, finished, OPTIMA[args.domain](args.variant))
+    summary = Summary(config, finished, domain.optimum(args.variant))
     data = summary.to_json()
     if args.plot is not None:
         title = f"{args.domain}-{args.variant}: {args.method}"
@@ -457,14 +455,12 @@ def _run_learn(args: argparse.Namespace) -> int:
 
 
 def _run_solve(args: argparse.Namespace) -> int:
-    names = args.variant or list(VARIANTS)
-    results = {}
+    domain = DOMAINS[args.domain]
+    names = args.variant or list(domain.variants)
+    results: dict[str, dict[str, Any]] = {}
     for name in names:
-        variant(name)
-        results[name] = {
-            "optimal_mean_return": OPTIMA[args.domain](name),
-            "hidden_phase": VARIANTS[name].fickle_passenger,
-        }
+        domain.check(args.domain, name)
+        results[name] = {"optimal_mean_return": domain.optimum(name), "note": domain.notes(name)}
     if args.json:
         print(json.dumps({"domain": args.domain, "variants": results}))
         return 0
@@ -473,8 +469,7 @@ def _run_solve(args: argparse.Namespace) -> int:
     table.add_column("optimal mean return", justify="right")
     table.add_column("note")
     for name, result in results.items():
-        note = "upper bound: the redraw phase is hidden" if result["hidden_phase"] else ""
-        table.add_row(name, f"{result['optimal_mean_return']:.4f}", note)
+        table.add_row(name, f"{result['optimal_mean_return']:.4f}", result["note"])
     Console().print(table)
     return 0
 

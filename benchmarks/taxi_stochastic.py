@@ -1,0 +1,105 @@
+"""Figure 2 of the learning issue: Taxi-v4 with `is_rainy` and `fickle_passenger`.
+
+MAXQ-Q (with abstraction) learns on the rainy, fickle taxi; the same learned values are then
+executed strictly (hierarchical) and by polling (hierarchically greedy), each evaluated over
+every start state several times. The exact optimum of the variant knows the hidden fickle
+phase, so it is an upper bound for any policy on observations; the rainy-optimal policy,
+evaluated exactly on the fickle model, is an observation policy and so a lower bound for the
+best one.
+
+Usage: python benchmarks/taxi_stochastic.py [--seeds 10] [--steps 100000] [--json]
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import statistics
+from concurrent.futures import ProcessPoolExecutor
+from typing import Any
+
+import numpy as np
+
+from taskhier.domains.taxi import taxi_problem
+from taskhier.domains.taxi.model import optimal_mean_return, optimal_policy, taxi_mdp
+from taskhier.learning import HierarchicalLearner, evaluate, policy_evaluation
+
+VARIANT = "rainy-fickle"
+
+
+def one_seed(job: tuple[int, int, int]) -> dict[str, Any]:
+    seed, steps, repeats = job
+    problem = taxi_problem(VARIANT)
+    learner = HierarchicalLearner(problem, method="maxq", alpha=0.25, seed=seed)
+    while learner.steps < steps:
+        learner.run_episode()
+    out: dict[str, Any] = {"seed": seed}
+    for mode in ("hierarchical", "polling"):
+        result = evaluate(problem, mode=mode, repeats=repeats, seed=50_000 + seed * 10_000)
+        out[mode] = {"mean": result.mean, "stdev": result.stdev, "episodes": result.episodes}
+    return out
+
+
+def observation_policy_value(name: str, policy: np.ndarray) -> float:
+    """Exact mean return of an observation policy on a variant's model (phase included)."""
+    model = taxi_mdp(name)
+    actions = policy[model.observation]
+    values = policy_evaluation(model.mdp, actions)
+    return float(np.dot(model.start, values))
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--seeds", type=int, default=10)
+    parser.add_argument("--steps", type=int, default=100_000)
+    parser.add_argument("--repeats", type=int, default=5, help="episodes per start state")
+    parser.add_argument("--workers", type=int, default=2)
+    parser.add_argument("--json", action="store_true")
+    args = parser.parse_args(argv)
+    upper = optimal_mean_return(VARIANT)
+    lower = observation_policy_value(VARIANT, optimal_policy("rainy"))
+    jobs = [(seed, args.steps, args.repeats) for seed in range(args.seeds)]
+    with ProcessPoolExecutor(max_workers=args.workers) as pool:
+        runs = list(pool.map(one_seed, jobs))
+    report: dict[str, Any] = {
+        "variant": VARIANT,
+        "steps": args.steps,
+        "seeds": args.seeds,
+        "episodes_per_evaluation": runs[0]["hierarchical"]["episodes"],
+        "optimum_with_phase_upper_bound": upper,
+        "rainy_optimal_policy_lower_bound": lower,
+        "runs": runs,
+    }
+    for mode in ("hierarchical", "polling"):
+        means = [r[mode]["mean"] for r in runs]
+        report[mode] = {
+            "mean": statistics.fmean(means),
+            "ci95": 1.96 * statistics.stdev(means) / len(means) ** 0.5 if len(means) > 1 else None,
+        }
+    diffs = [r["polling"]["mean"] - r["hierarchical"]["mean"] for r in runs]
+    report["polling_minus_strict"] = {
+        "mean": statistics.fmean(diffs),
+        "seeds_polling_better": sum(d > 0 for d in diffs),
+    }
+    if args.json:
+        print(json.dumps(report))
+        return 0
+    print(
+        f"Taxi-v4 {VARIANT}: {args.seeds} seeds × {args.steps} steps of MAXQ-Q; "
+        f"{report['episodes_per_evaluation']} episodes per evaluation"
+    )
+    print(f"  exact optimum (knows the fickle phase, upper bound): {upper:.3f}")
+    print(f"  rainy-optimal observation policy (lower bound):      {lower:.3f}")
+    for mode in ("hierarchical", "polling"):
+        ci = report[mode]["ci95"]
+        print(f"  learned values, {mode:12}: {report[mode]['mean']:.3f} ± {ci or 0:.3f}")
+    d = report["polling_minus_strict"]
+    print(
+        f"  polling − strict: {d['mean']:+.3f} (polling better on {d['seeds_polling_better']} "
+        f"of {args.seeds} seeds)"
+    )
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

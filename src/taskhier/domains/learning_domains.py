@@ -1,0 +1,65 @@
+"""The domains `taskhier learn` and `taskhier solve` know, with their variants and optima."""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass
+
+from taskhier.domains.fourroom.learning import fourroom_problem, hierarchy_values
+from taskhier.domains.fourroom.learning import optimal_mean_return as fourroom_optimum
+from taskhier.domains.taxi.env import VARIANTS
+from taskhier.domains.taxi.model import optimal_mean_return as taxi_optimum
+from taskhier.domains.taxi.problem import taxi_problem
+from taskhier.domains.twoagent import twoagent_problem
+from taskhier.learning.problem import Problem
+
+
+@dataclass(frozen=True)
+class LearningDomain:
+    """A named domain: its variants, how to build a problem, and its exact optimum."""
+
+    variants: tuple[str, ...]
+    make: Callable[[str, bool], Problem]
+    optimum: Callable[[str], float]
+    notes: Callable[[str], str]
+
+    def check(self, name: str, variant: str) -> None:
+        if variant not in self.variants:
+            raise ValueError(
+                f"unknown {name} variant {variant!r} (known: {', '.join(self.variants)})"
+            )
+
+
+def _fourroom(variant: str, abstraction: bool) -> Problem:
+    structure, _, scheme = variant.partition("-")
+    return fourroom_problem(structure, scheme or "all").with_abstraction(abstraction)
+
+
+def _fourroom_notes(variant: str) -> str:
+    if variant == "sequential":
+        return "joint-move optimum; one axis at a time cannot reach it"
+    scheme = variant.partition("-")[2]
+    best = sum(hierarchy_values(scheme).values()) / 100
+    return f"best within the hierarchy: {best:.3f}"
+
+
+DOMAINS: dict[str, LearningDomain] = {
+    "taxi": LearningDomain(
+        tuple(VARIANTS),
+        taxi_problem,
+        taxi_optimum,
+        lambda v: "upper bound: the redraw phase is hidden" if "fickle" in v else "",
+    ),
+    "fourroom": LearningDomain(
+        ("concurrent-all", "concurrent-any", "concurrent-continue", "sequential"),
+        _fourroom,
+        lambda v: fourroom_optimum(),
+        _fourroom_notes,
+    ),
+    "twoagent": LearningDomain(
+        ("default",),
+        lambda v, a: twoagent_problem(),
+        lambda v: float(twoagent_problem().optimum or 0.0),
+        lambda v: "sum of the agents' optima",
+    ),
+}
