@@ -7,7 +7,7 @@ phase, so it is an upper bound for any policy on observations; the rainy-optimal
 evaluated exactly on the fickle model, is an observation policy and so a lower bound for the
 best one.
 
-Usage: python benchmarks/taxi_stochastic.py [--seeds 10] [--steps 100000] [--json]
+Usage: python benchmarks/taxi_stochastic.py [--seeds 10] [--steps 150000] [--json]
 """
 
 from __future__ import annotations
@@ -30,7 +30,7 @@ VARIANT = "rainy-fickle"
 def one_seed(job: tuple[int, int, int]) -> dict[str, Any]:
     seed, steps, repeats = job
     problem = taxi_problem(VARIANT)
-    learner = HierarchicalLearner(problem, method="maxq", alpha=0.25, seed=seed)
+    learner = HierarchicalLearner(problem, method="maxq", alpha=0.1, seed=seed)
     while learner.steps < steps:
         learner.run_episode()
     out: dict[str, Any] = {"seed": seed}
@@ -51,7 +51,7 @@ def observation_policy_value(name: str, policy: np.ndarray) -> float:
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--seeds", type=int, default=10)
-    parser.add_argument("--steps", type=int, default=100_000)
+    parser.add_argument("--steps", type=int, default=150_000)
     parser.add_argument("--repeats", type=int, default=5, help="episodes per start state")
     parser.add_argument("--workers", type=int, default=2)
     parser.add_argument("--json", action="store_true")
