@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 from gymnasium.utils.env_checker import check_env
 
-from taskhier.domains.twoagent import TwoCorridorsEnv, exact_value, twoagent_problem
+from taskhier.domains.twoagent import TwoCorridorsEnv, exact_value, joint_values, twoagent_problem
 from taskhier.learning import Boltzmann, HierarchicalLearner, evaluate
 from taskhier.learning.graph import Context
 
@@ -34,3 +34,10 @@ def test_the_learned_concurrent_value_is_the_sum_of_the_parts(method: str) -> No
         joint = learner.action_value(learner.root, Context(), concurrent, sensors, True)
         assert joint == pytest.approx(exact_value(4, 3, a, b), rel=0.01), (a, b)
     assert evaluate(problem).mean == pytest.approx(problem.optimum)
+
+
+def test_value_iteration_on_the_joint_mdp_matches_the_closed_form() -> None:
+    values = joint_values(5, 4)
+    assert len(values) == 20
+    for (a, b), value in values.items():
+        assert value == pytest.approx(exact_value(5, 4, a, b)), (a, b)

@@ -10,19 +10,43 @@ from collections.abc import Mapping
 from typing import Any
 
 import gymnasium as gym
+import numpy as np
 
 from taskhier.core.actions import NULL, Concurrent, Primitive
 from taskhier.core.exits import Exit
 from taskhier.core.hierarchy import Hierarchy
 from taskhier.core.module import Module
 from taskhier.domains.twoagent.env import COST, TwoCorridorsEnv
+from taskhier.learning.dp import TabularMDP, value_iteration
 from taskhier.learning.policy import LearnedPolicy
 from taskhier.learning.problem import Problem
 
 
 def exact_value(length_a: int, length_b: int, a: int, b: int) -> float:
-    """The exact optimal joint return from cells (a, b)."""
+    """The exact optimal joint return from cells (a, b), in closed form."""
     return -COST["a"] * (length_a - 1 - a) - COST["b"] * (length_b - 1 - b)
+
+
+def joint_values(length_a: int = 5, length_b: int = 4) -> dict[tuple[int, int], float]:
+    """Optimal joint values by value iteration over the joint MDP, whose transitions are
+    read off the environment itself (every cell pair, every one of the nine joint moves)."""
+    env = TwoCorridorsEnv(length_a, length_b)
+    cells = [(a, b) for a in range(length_a) for b in range(length_b)]
+    index = {cell: i for i, cell in enumerate(cells)}
+    shape = (len(cells), 9, 1)
+    prob, nxt = np.ones(shape), np.zeros(shape, dtype=np.int64)
+    reward, terminal = np.zeros(shape), np.zeros(shape, dtype=np.bool_)
+    for cell, i in index.items():
+        for move in range(9):
+            env.reset(options={"start": cell})
+            if env.done("a") and env.done("b"):
+                nxt[i, move, 0], terminal[i, move, 0] = i, True
+                continue
+            obs, r, done, _, _ = env.step(np.array(divmod(move, 3)))
+            nxt[i, move, 0] = index[int(obs[0]), int(obs[1])]
+            reward[i, move, 0], terminal[i, move, 0] = float(r), done
+    values, _, _ = value_iteration(TabularMDP(prob, nxt, reward, terminal))
+    return {cell: float(values[i]) for cell, i in index.items()}
 
 
 def _agent(name: str, effector: str, length: int) -> Module:
@@ -42,7 +66,8 @@ def twoagent_problem(length_a: int = 5, length_b: int = 4) -> Problem:
     agent_b = _agent("B", "b", length_b)
     root = Module("Root", inputs=("a", "b"), actions=(Concurrent(agent_a, agent_b),))
     starts = [(a, b) for a in range(length_a - 1) for b in range(length_b - 1)]
-    optimum = sum(exact_value(length_a, length_b, a, b) for a, b in starts) / len(starts)
+    values = joint_values(length_a, length_b)
+    optimum = sum(values[cell] for cell in starts) / len(starts)
     flat_moves = tuple(
         Concurrent(Primitive("a", ma), Primitive("b", mb)) for ma in range(3) for mb in range(3)
     )
