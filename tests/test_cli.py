@@ -153,3 +153,8 @@ def test_learn_knows_the_concurrent_domains(capsys: pytest.CaptureFixture[str]) 
     assert data["config"]["variant"] == "default"
     assert main(["learn", "fourroom", "--variant", "diagonal"]) == 2
     assert "unknown fourroom variant 'diagonal'" in capsys.readouterr().err
+
+
+def test_solve_only_domains_refuse_to_learn(capsys: pytest.CaptureFixture[str]) -> None:
+    assert main(["learn", "twotaxi"]) == 2
+    assert "exact solver only" in capsys.readouterr().err

@@ -11,6 +11,7 @@ from taskhier.domains.taxi.env import VARIANTS
 from taskhier.domains.taxi.model import optimal_mean_return as taxi_optimum
 from taskhier.domains.taxi.problem import taxi_problem
 from taskhier.domains.twoagent import twoagent_problem
+from taskhier.domains.twotaxi import solve_two_taxis
 from taskhier.learning.problem import Problem
 
 
@@ -19,9 +20,15 @@ class LearningDomain:
     """A named domain: its variants, how to build a problem, and its exact optimum."""
 
     variants: tuple[str, ...]
-    make: Callable[[str, bool], Problem]
+    make: Callable[[str, bool], Problem] | None
     optimum: Callable[[str], float]
     notes: Callable[[str], str]
+
+    def problem(self, name: str, variant: str, abstraction: bool) -> Problem:
+        """A fresh learning problem, or an error for a domain that is only solved exactly."""
+        if self.make is None:
+            raise ValueError(f"{name} has an exact solver only; `taskhier solve {name}`")
+        return self.make(variant, abstraction)
 
     def check(self, name: str, variant: str) -> None:
         if variant not in self.variants:
@@ -55,6 +62,14 @@ DOMAINS: dict[str, LearningDomain] = {
         _fourroom,
         lambda v: fourroom_optimum(),
         _fourroom_notes,
+    ),
+    "twotaxi": LearningDomain(
+        ("dry", "dietterich"),
+        None,
+        lambda v: solve_two_taxis(v).mean_start_return,
+        lambda v: (
+            f"joint value iteration; |joint − sum of parts| ≤ {solve_two_taxis(v).max_abs_gap}"
+        ),
     ),
     "twoagent": LearningDomain(
         ("default",),
