@@ -360,7 +360,7 @@ def _run_learn(args: argparse.Namespace) -> int:
     domain = DOMAINS[args.domain]
     args.variant = args.variant or domain.variants[0]
     domain.check(args.domain, args.variant)
-    domain.problem(args.domain, args.variant, args.abstraction)
+    make_problem = domain.require_learnable(args.domain)
     config = RunConfig(
         domain=args.domain,
         variant=args.variant,
@@ -407,7 +407,7 @@ def _run_learn(args: argparse.Namespace) -> int:
                 if args.checkpoint is not None:
                     save_progress(args.checkpoint, config, finished, result, state)
 
-            problem = domain.problem(args.domain, args.variant, args.abstraction)
+            problem = make_problem(args.variant, args.abstraction)
             try:
                 result = train(
                     config,

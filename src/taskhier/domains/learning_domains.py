@@ -24,11 +24,11 @@ class LearningDomain:
     optimum: Callable[[str], float]
     notes: Callable[[str], str]
 
-    def problem(self, name: str, variant: str, abstraction: bool) -> Problem:
-        """A fresh learning problem, or an error for a domain that is only solved exactly."""
+    def require_learnable(self, name: str) -> Callable[[str, bool], Problem]:
+        """The problem factory, or an error for a domain that is only solved exactly."""
         if self.make is None:
             raise ValueError(f"{name} has an exact solver only; `taskhier solve {name}`")
-        return self.make(variant, abstraction)
+        return self.make
 
     def check(self, name: str, variant: str) -> None:
         if variant not in self.variants:
