@@ -230,19 +230,21 @@ class HierarchicalLearner:
                 break
             forced = ex.action if ex is not None else None
             ref = node.by_action[forced] if forced is not None else self._choose(node, ctx, call)
-            if ref.parts:
-                child_seq, child_reward, child_steps = self._run_concurrent(ref, inner)
-            elif ref.child is None:
+            if ref.child is None and not ref.parts:
                 reward = self._step(ref.command(state))
                 self._learn_leaf(node, ref, state, reward)
                 child_seq, child_reward, child_steps = [before], reward, 1
             else:
-                child_seq, child_reward, child_steps = self._run(
-                    ref.child, ref.context, ref.action, inner
-                )
+                if ref.parts:
+                    child_seq, child_reward, child_steps = self._run_concurrent(ref, inner)
+                else:
+                    assert ref.child is not None
+                    child_seq, child_reward, child_steps = self._run(
+                        ref.child, ref.context, ref.action, inner
+                    )
                 if child_steps == 0:
                     raise ExecutionError(
-                        f"{node.name}: child {ref.name} ended without acting in state {state!r}"
+                        f"{node.name}: {ref.name} ended without acting in state {state!r}"
                     )
             ended = ex is not None or self._ends(node, ctx, stack)
             self._learn(node, ctx, ref, child_seq, child_reward, child_steps, ended)
