@@ -1,0 +1,1 @@
+"""RoboCup soccer: the SPL GameController protocol and what a team needs around it."""

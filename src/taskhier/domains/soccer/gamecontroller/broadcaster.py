@@ -1,0 +1,117 @@
+"""The GameController's network side: real packets over UDP on loopback.
+
+It sends `RoboCupGameControlData` at 2 Hz and at once after every change of the state of
+play, and reads the robots' return packets, which keep a robot marked alive and may ask for
+a manual penalty. Only loopback addresses are used.
+"""
+
+from __future__ import annotations
+
+import logging
+import socket
+from collections import Counter
+from types import TracebackType
+
+from taskhier.domains.soccer.gamecontroller.controller import GameController
+from taskhier.domains.soccer.gamecontroller.protocol import (
+    GAME_PORT,
+    RETURN_PORT,
+    Penalty,
+    ProtocolError,
+    ReturnMessage,
+    decode_return,
+    encode,
+)
+
+LOG = logging.getLogger(__name__)
+MAX_READS = 64
+
+
+class GameControllerBroadcaster:
+    """Sends the controller's packets to `host:port` and listens for returns on
+    `return_host:return_port` (port 0 picks a free one, see `return_address`)."""
+
+    def __init__(
+        self,
+        controller: GameController,
+        *,
+        host: str = "127.0.0.1",
+        port: int = GAME_PORT,
+        return_host: str = "127.0.0.1",
+        return_port: int = RETURN_PORT,
+        rate_hz: float = 2.0,
+    ) -> None:
+        if rate_hz <= 0:
+            raise ValueError(f"rate_hz must be positive, got {rate_hz}")
+        self.controller = controller
+        self.target = (host, port)
+        self.period = 1.0 / rate_hz
+        self.sent = 0
+        self.last_sent: float | None = None
+        self.alive: dict[tuple[int, int], float] = {}
+        self.rejected: Counter[str] = Counter()
+        self._out = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
+        self._out.setsockopt(socket.SOL_SOCKET, socket.SO_BROADCAST, 1)
+        self._in = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
+        self._in.setsockopt(socket.SOL_SOCKET, socket.SO_REUSEADDR, 1)
+        self._in.bind((return_host, return_port))
+        self._in.setblocking(False)
+
+    @property
+    def return_address(self) -> tuple[str, int]:
+        """Where robots should send their return packets."""
+        host, port = self._in.getsockname()[:2]
+        return str(host), int(port)
+
+    def poll(self, now: float) -> bool:
+        """Send a packet if one is due (2 Hz) or the state changed; read pending returns.
+
+        Returns whether a packet was sent."""
+        self._read_returns(now)
+        due = self.last_sent is None or now - self.last_sent >= self.period
+        if not (due or self.controller.changed):
+            return False
+        packet = encode(self.controller.data(now))
+        self._out.sendto(packet, self.target)
+        self.controller.changed = False
+        self.last_sent = now
+        self.sent += 1
+        return True
+
+    def _read_returns(self, now: float) -> None:
+        for _ in range(MAX_READS):
+            try:
+                packet = self._in.recv(2048)
+            except BlockingIOError:
+                return
+            try:
+                data = decode_return(packet)
+            except ProtocolError as error:
+                if not self.rejected[error.reason]:
+                    LOG.warning("ignoring malformed return packets (%s): %s", error.reason, error)
+                self.rejected[error.reason] += 1
+                continue
+            self.alive[data.team, data.player] = now
+            try:
+                if data.message == ReturnMessage.MANUAL_PENALISE:
+                    self.controller.penalise(data.team, data.player, Penalty.MANUAL, now)
+                elif data.message == ReturnMessage.MANUAL_UNPENALISE:
+                    self.controller.unpenalise(data.team, data.player, now)
+            except ValueError as error:
+                self.rejected["unknown robot"] += 1
+                LOG.debug("return packet for a robot not in this match: %s", error)
+
+    def close(self) -> None:
+        self._out.close()
+        self._in.close()
+
+    def __enter__(self) -> GameControllerBroadcaster:
+        return self
+
+    def __exit__(
+        self,
+        kind: type[BaseException] | None,
+        error: BaseException | None,
+        tb: TracebackType | None,
+    ) -> None:
+        self.close()

@@ -1,0 +1,85 @@
+"""Real UDP on loopback: 2 Hz packets, an immediate packet after a change, return packets."""
+
+import socket
+import time
+
+from taskhier.domains.soccer.gamecontroller.broadcaster import GameControllerBroadcaster
+from taskhier.domains.soccer.gamecontroller.controller import GameController, MatchRules
+from taskhier.domains.soccer.gamecontroller.protocol import (
+    GameState,
+    Penalty,
+    ReturnData,
+    ReturnMessage,
+    decode,
+    encode_return,
+)
+
+
+def listener() -> socket.socket:
+    sock = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
+    sock.bind(("127.0.0.1", 0))
+    sock.settimeout(1.0)
+    return sock
+
+
+def test_packets_go_out_at_two_hertz_and_after_every_change() -> None:
+    robot = listener()
+    gc = GameController((5, 9), MatchRules(ready_seconds=1.0, set_seconds=1.0), version=18)
+    port = robot.getsockname()[1]
+    with GameControllerBroadcaster(gc, port=port, return_port=0) as gcb:
+        sent_at = [t / 10 for t in range(0, 21) if gcb.poll(t / 10)]
+        assert sent_at == [0.0, 0.5, 1.0, 1.5, 2.0]
+        gc.start(2.05)
+        assert gcb.poll(2.05), "a change is sent at once"
+        packets = [decode(robot.recv(256)) for _ in range(6)]
+    assert [p.state for p in packets] == [GameState.INITIAL] * 5 + [GameState.READY]
+    numbers = [p.packet_number for p in packets]
+    assert numbers == sorted(numbers) and len(set(numbers)) == 6
+    robot.close()
+
+
+def test_return_packets_mark_robots_alive_and_can_penalise() -> None:
+    gc = GameController((5, 9))
+    with GameControllerBroadcaster(gc, port=9, return_port=0) as gcb:
+        sender = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
+        target = gcb.return_address
+        sender.sendto(encode_return(ReturnData(version=4, team=9, player=2)), target)
+        sender.sendto(
+            encode_return(
+                ReturnData(version=1, team=5, player=1, message=ReturnMessage.MANUAL_PENALISE)
+            ),
+            target,
+        )
+        sender.sendto(b"garbage", target)
+        deadline = time.monotonic() + 1.0
+        while len(gcb.alive) < 2 and time.monotonic() < deadline:
+            gcb.poll(1.0)
+            time.sleep(0.01)
+        sender.close()
+    assert set(gcb.alive) == {(9, 2), (5, 1)}
+    assert gc.penalty_of(5, 1) is Penalty.MANUAL
+    assert sum(gcb.rejected.values()) == 1
+
+
+def test_a_robot_follows_the_match_over_udp() -> None:
+    from taskhier.domains.soccer.gamecontroller import GameStateReceiver, UdpGameStateListener
+
+    receiver = GameStateReceiver(team_number=9)
+    with UdpGameStateListener(receiver, port=0) as robot:
+        gc = GameController((5, 9), MatchRules(ready_seconds=1.0, set_seconds=1.0))
+        with GameControllerBroadcaster(gc, port=robot.address[1], return_port=0) as gcb:
+            seen = []
+            for tick in range(60):
+                now = tick / 10
+                if tick == 5:
+                    gc.start(now)
+                gc.update(now)
+                gcb.poll(now)
+                deadline = time.monotonic() + 0.2
+                while robot.poll(now) == 0 and time.monotonic() < deadline and gcb.last_sent == now:
+                    time.sleep(0.005)
+                if receiver.state is not None and (not seen or seen[-1] != receiver.state):
+                    seen.append(receiver.state)
+    assert seen == [GameState.INITIAL, GameState.READY, GameState.SET, GameState.PLAYING]
+    assert receiver.rejected == {}
+    assert receiver.age(5.9) is not None
