@@ -1,0 +1,214 @@
+"""The Nao's 21 joints: names, limits and speed-limited position servos.
+
+:data:`JOINTS` lists the joints in rUNSWift's order (the order of the Nao H21 body). There is
+no ``RHipYawPitch``: on the Nao the right hip yaw-pitch is driven by the same motor as
+``LHipYawPitch``. :data:`LIMITS` holds each joint's range in radians, converted from the
+degrees of the Nao V3.2 model.
+
+:class:`JointState` is the robot's motor layer. A controller calls :meth:`JointState.command`
+with targets (a mapping from joint names, or an array in :data:`JOINTS` order); targets outside
+a joint's range are clipped to it and counted in :attr:`JointState.clipped`. Each
+:meth:`JointState.advance` moves every measured angle towards its target by at most
+:attr:`JointState.max_speed` × ``dt``: a first-order servo with a velocity limit. The default
+limit, :data:`MAX_SPEED` = 6 rad/s, is in the range of the Nao's joint motors at no load
+(about 5–7 rad/s, depending on motor type and gear ratio); one limit serves every joint, a
+simplification.
+"""
+
+from __future__ import annotations
+
+import math
+from collections import Counter
+from collections.abc import Mapping
+from typing import Final
+
+import numpy as np
+import numpy.typing as npt
+
+FloatArray = npt.NDArray[np.float64]
+
+JOINTS: Final[tuple[str, ...]] = (
+    "HeadYaw",
+    "HeadPitch",
+    "LShoulderPitch",
+    "LShoulderRoll",
+    "LElbowYaw",
+    "LElbowRoll",
+    "LHipYawPitch",
+    "LHipRoll",
+    "LHipPitch",
+    "LKneePitch",
+    "LAnklePitch",
+    "LAnkleRoll",
+    "RHipRoll",
+    "RHipPitch",
+    "RKneePitch",
+    "RAnklePitch",
+    "RAnkleRoll",
+    "RShoulderPitch",
+    "RShoulderRoll",
+    "RElbowYaw",
+    "RElbowRoll",
+)
+
+#: Number of joints.
+N_JOINTS: Final = len(JOINTS)
+
+#: Joint name → index into :data:`JOINTS` (and into :attr:`JointState.angles`).
+INDEX: Final[dict[str, int]] = {name: i for i, name in enumerate(JOINTS)}
+
+_LIMITS_DEG: Final[dict[str, tuple[float, float]]] = {
+    "HeadYaw": (-119.5, 119.5),
+    "HeadPitch": (-38.5, 29.5),
+    "LShoulderPitch": (-119.5, 119.5),
+    "LShoulderRoll": (0.5, 94.5),
+    "LElbowYaw": (-119.5, 119.5),
+    "LElbowRoll": (-89.5, -0.5),
+    "LHipYawPitch": (-65.62, 42.44),
+    "LHipRoll": (-21.74, 45.29),
+    "LHipPitch": (-88.0, 27.73),
+    "LKneePitch": (-5.29, 121.04),
+    "LAnklePitch": (-68.15, 52.86),
+    "LAnkleRoll": (-22.79, 44.06),
+    "RHipRoll": (-45.29, 21.74),
+    "RHipPitch": (-88.0, 27.73),
+    "RKneePitch": (-5.29, 121.04),
+    "RAnklePitch": (-67.97, 53.40),
+    "RAnkleRoll": (-44.06, 22.79),
+    "RShoulderPitch": (-119.5, 119.5),
+    "RShoulderRoll": (-94.5, -0.5),
+    "RElbowYaw": (-119.5, 119.5),
+    "RElbowRoll": (0.5, 89.5),
+}
+
+#: Joint name → (low, high) in radians.
+LIMITS: Final[dict[str, tuple[float, float]]] = {
+    name: (math.radians(_LIMITS_DEG[name][0]), math.radians(_LIMITS_DEG[name][1]))
+    for name in JOINTS
+}
+
+#: Lower and upper limits as arrays in :data:`JOINTS` order.
+LOW: Final[FloatArray] = np.array([LIMITS[n][0] for n in JOINTS], dtype=np.float64)
+HIGH: Final[FloatArray] = np.array([LIMITS[n][1] for n in JOINTS], dtype=np.float64)
+LOW.setflags(write=False)
+HIGH.setflags(write=False)
+
+#: Default maximum joint speed (rad/s), the same for every joint.
+MAX_SPEED: Final = 6.0
+
+
+def joint_index(name: str) -> int:
+    """The index of joint ``name`` in :data:`JOINTS`; :class:`ValueError` naming it if unknown."""
+    try:
+        return INDEX[name]
+    except KeyError:
+        raise ValueError(f"unknown joint {name!r}") from None
+
+
+class JointState:
+    """Measured joint angles that follow commanded targets at a limited speed.
+
+    ``angles`` and ``targets`` are float64 arrays of length 21 in :data:`JOINTS` order;
+    read them, but change them only through :meth:`command`, :meth:`advance` and :meth:`set`.
+    A joint that is never commanded keeps its last target.
+    """
+
+    __slots__ = ("_buf", "angles", "clipped", "max_speed", "targets")
+
+    def __init__(
+        self,
+        initial: Mapping[str, float] | npt.ArrayLike | None = None,
+        *,
+        max_speed: float = MAX_SPEED,
+    ) -> None:
+        if not (max_speed > 0.0 and math.isfinite(max_speed)):
+            raise ValueError(f"max_speed must be a positive finite number, got {max_speed!r}")
+        self.max_speed = float(max_speed)
+        self.angles: FloatArray = np.zeros(N_JOINTS, dtype=np.float64)
+        self.targets: FloatArray = np.zeros(N_JOINTS, dtype=np.float64)
+        self.clipped: Counter[str] = Counter()
+        self._buf: FloatArray = np.zeros(N_JOINTS, dtype=np.float64)
+        np.clip(self.angles, LOW, HIGH, out=self.angles)
+        if initial is not None:
+            self.set(initial)
+        else:
+            self.targets[:] = self.angles
+
+    def set(self, pose: Mapping[str, float] | npt.ArrayLike) -> None:
+        """Put the joints at ``pose`` at once (targets too), clipped to limits, uncounted.
+
+        Meant for initial conditions; joints not named in a mapping keep their angles.
+        """
+        values = self._as_array(pose, base=self.angles)
+        np.clip(values, LOW, HIGH, out=values)
+        self.angles[:] = values
+        self.targets[:] = values
+
+    def command(self, targets: Mapping[str, float] | npt.ArrayLike) -> None:
+        """Set targets (a name → angle mapping, or 21 angles in :data:`JOINTS` order).
+
+        Targets beyond a joint's limits are clipped to the limit and counted once per call in
+        :attr:`clipped` under the joint's name. Unknown names and non-finite values raise
+        :class:`ValueError`. Joints missing from a mapping keep their previous targets.
+        """
+        if isinstance(targets, Mapping):
+            tgt = self.targets
+            low = LOW
+            high = HIGH
+            for name, value in targets.items():
+                i = INDEX.get(name)
+                if i is None:
+                    raise ValueError(f"unknown joint {name!r}")
+                v = float(value)
+                if not math.isfinite(v):
+                    raise ValueError(f"joint {name!r}: target {value!r} is not finite")
+                lo = low[i]
+                hi = high[i]
+                if v < lo:
+                    v = float(lo)
+                    self.clipped[name] += 1
+                elif v > hi:
+                    v = float(hi)
+                    self.clipped[name] += 1
+                tgt[i] = v
+            return
+        arr = np.asarray(targets, dtype=np.float64)
+        if arr.shape != (N_JOINTS,):
+            raise ValueError(f"expected {N_JOINTS} joint targets, got shape {arr.shape}")
+        if not np.all(np.isfinite(arr)):
+            bad = JOINTS[int(np.flatnonzero(~np.isfinite(arr))[0])]
+            raise ValueError(f"joint {bad!r}: target is not finite")
+        np.clip(arr, LOW, HIGH, out=self.targets)
+        if not np.array_equal(arr, self.targets):
+            for j in np.flatnonzero(arr != self.targets).tolist():
+                self.clipped[JOINTS[j]] += 1
+
+    def advance(self, dt: float) -> None:
+        """Move every angle towards its target by at most ``max_speed * dt``."""
+        m = self.max_speed * dt
+        buf = self._buf
+        np.subtract(self.targets, self.angles, out=buf)
+        np.clip(buf, -m, m, out=buf)
+        self.angles += buf
+
+    def angle(self, name: str) -> float:
+        """The measured angle of joint ``name``."""
+        return float(self.angles[joint_index(name)])
+
+    def as_dict(self) -> dict[str, float]:
+        """Measured angles by joint name."""
+        return dict(zip(JOINTS, self.angles.tolist(), strict=True))
+
+    @staticmethod
+    def _as_array(pose: Mapping[str, float] | npt.ArrayLike, base: FloatArray) -> FloatArray:
+        if isinstance(pose, Mapping):
+            out = base.copy()
+            for name, value in pose.items():
+                out[joint_index(name)] = float(value)
+        else:
+            out = np.array(pose, dtype=np.float64)
+            if out.shape != (N_JOINTS,):
+                raise ValueError(f"expected {N_JOINTS} joint angles, got shape {out.shape}")
+        if not np.all(np.isfinite(out)):
+            raise ValueError("joint angles must be finite")
+        return out

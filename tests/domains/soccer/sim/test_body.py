@@ -1,0 +1,484 @@
+"""The Nao body: kinematics, walking that emerges from joint motion, sway, sensors, falls."""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable, Mapping
+
+import pytest
+
+from taskhier.domains.soccer.sim.body import (
+    ANKLE_HEIGHT,
+    FSR_MAX,
+    GETUP_BACK,
+    GETUP_FRONT,
+    GETUP_MIN_FRACTION,
+    HIP_OFFSET_Y,
+    LEG_LENGTH,
+    SLIP,
+    STEP_CYCLE,
+    WEIGHT,
+    RobotBody,
+    foot_position,
+    getup_trajectory,
+    interpolate,
+)
+from taskhier.domains.soccer.sim.gait import STAND_HEIGHT, Walk, leg_ik, stand_pose
+from taskhier.domains.soccer.sim.joints import LIMITS, JointState
+
+DT = 0.01
+
+
+def standing() -> tuple[RobotBody, JointState]:
+    js = JointState(stand_pose())
+    body = RobotBody()
+    for _ in range(20):
+        body.step(DT, js)
+    return body, js
+
+
+def drive(
+    body: RobotBody, js: JointState, seconds: float, targets: Callable[[float], Mapping[str, float]]
+) -> None:
+    t = 0.0
+    for _ in range(round(seconds / DT)):
+        t += DT
+        js.command(targets(t))
+        body.step(DT, js)
+
+
+def legs(
+    ly: float = 0.0,
+    ry: float = 0.0,
+    lh: float = STAND_HEIGHT,
+    rh: float = STAND_HEIGHT,
+    lx: float = 0.0,
+    rx: float = 0.0,
+) -> dict[str, float]:
+    """Leg targets for feet at given offsets from under the hips."""
+    out = leg_ik("L", lx, HIP_OFFSET_Y + ly, lh)
+    out.update(leg_ik("R", rx, -HIP_OFFSET_Y + ry, rh))
+    out["LHipYawPitch"] = 0.0
+    return out
+
+
+def walk_steps(
+    body: RobotBody,
+    js: JointState,
+    walk: Walk,
+    n_steps: int,
+    forward: float = 0.0,
+    left: float = 0.0,
+    turn: float = 0.0,
+) -> None:
+    target = walk.step_count + n_steps
+    for _ in range(round((n_steps + 1) * STEP_CYCLE / DT)):
+        js.command(walk.tick(DT, forward, left, turn))
+        body.step(DT, js)
+        if walk.step_count >= target:
+            return
+    raise AssertionError("walk did not complete its steps")  # pragma: no cover
+
+
+# --- kinematics ---------------------------------------------------------------------------
+
+
+def test_straight_legs_put_the_feet_under_the_hips() -> None:
+    js = JointState()
+    assert foot_position("L", js) == pytest.approx((0.0, HIP_OFFSET_Y, LEG_LENGTH, 0.0))
+    assert foot_position("R", js) == pytest.approx((0.0, -HIP_OFFSET_Y, LEG_LENGTH, 0.0))
+
+
+def test_bent_knees_lower_the_pelvis_and_hip_pitch_swings_the_foot() -> None:
+    bent = foot_position("L", {"LHipPitch": -0.4, "LKneePitch": 0.8, "LAnklePitch": -0.4})
+    assert bent[2] < LEG_LENGTH - 0.01
+    assert bent[0] == pytest.approx(-0.0029 * math.sin(0.4), abs=1e-6)  # ~under the hip
+    forward = foot_position("L", {"LHipPitch": -0.3})
+    assert forward[0] == pytest.approx((0.100 + 0.1029) * math.sin(0.3))
+    assert forward[2] == pytest.approx((0.100 + 0.1029) * math.cos(0.3) + ANKLE_HEIGHT)
+
+
+def test_hip_roll_moves_the_foot_sideways_and_yaw_pitch_turns_both() -> None:
+    roll = 0.2
+    f = foot_position("R", {"RHipRoll": -roll})
+    assert f[1] == pytest.approx(-HIP_OFFSET_Y - (0.100 + 0.1029) * math.sin(roll))
+    yl = foot_position("L", {"LHipYawPitch": 0.3})[3]
+    yr = foot_position("R", {"LHipYawPitch": 0.3})[3]
+    assert (yl, yr) == pytest.approx((-0.3, 0.3))  # toes in
+    with pytest.raises(ValueError, match="leg"):
+        foot_position("X", js_zero())  # type: ignore[arg-type]
+
+
+def js_zero() -> JointState:
+    return JointState()
+
+
+# --- walking emerges from joint motion -----------------------------------------------------
+
+
+def test_bending_both_knees_does_not_move_the_body() -> None:
+    body, js = standing()
+    drive(
+        body,
+        js,
+        5.0,
+        lambda t: legs(
+            lh=STAND_HEIGHT - 0.03 * (1 - math.cos(4 * t)) / 2,
+            rh=STAND_HEIGHT - 0.03 * (1 - math.cos(4 * t)) / 2,
+        ),
+    )
+    assert body.fallen is None
+    assert math.hypot(body.x, body.y) < 0.01
+    assert abs(body.theta) < 1e-6
+
+
+def test_swinging_both_hips_equally_moves_the_body_nowhere_net() -> None:
+    body, js = standing()
+    base = stand_pose()
+    swing = {"LHipPitch": base["LHipPitch"], "RHipPitch": base["RHipPitch"]}
+    peak = 0.0
+
+    def targets(t: float) -> dict[str, float]:
+        d = 0.15 * math.sin(2 * math.pi * t / 1.25)  # four full periods in 5 s
+        return {k: v + d for k, v in swing.items()}
+
+    t = 0.0
+    for _ in range(500):
+        t += DT
+        js.command(targets(t))
+        body.step(DT, js)
+        peak = max(peak, abs(body.x))
+    assert body.fallen is None
+    assert peak > 0.01  # the pelvis did move over the planted feet ...
+    assert math.hypot(body.x, body.y) < 0.01  # ... but comes back: no stepping, no walking
+
+
+def test_shuffling_without_lifting_a_foot_goes_nowhere() -> None:
+    body, js = standing()
+    walk = Walk(lift=0.0)
+    peak = 0.0
+    for i in range(800):  # 5 s of shuffling with the weight rocking, then a stop
+        js.command(walk.tick(DT, 0.05 if i < 500 else 0.0, 0.0, 0.0))
+        body.step(DT, js)
+        peak = max(peak, abs(body.x))
+    assert walk.standing
+    assert body.fallen is None
+    assert peak < 0.01
+    assert math.hypot(body.x, body.y) < 0.01
+
+
+@pytest.mark.parametrize("forward", [0.05, -0.04])
+def test_walking_forward_moves_by_the_steps_times_slip(forward: float) -> None:
+    body, js = standing()
+    walk = Walk()
+    walk_steps(body, js, walk, 4, forward)  # start-up
+    x0, y0 = body.x, body.y
+    n = 10
+    walk_steps(body, js, walk, n, forward)
+    assert body.fallen is None
+    advance = body.x - x0
+    assert advance == pytest.approx(n * forward * SLIP, rel=0.15)
+    assert abs(body.y - y0) < 0.02
+    assert abs(body.theta) < 1e-6
+
+
+def test_slip_scales_the_motion_the_stance_foot_gives() -> None:
+    moved = []
+    for slip in (1.0, SLIP):
+        js = JointState(stand_pose())
+        body = RobotBody(slip=slip)
+        walk = Walk()
+        for _ in range(400):
+            js.command(walk.tick(DT, 0.05, 0.0, 0.1))
+            body.step(DT, js)
+        assert body.fallen is None
+        moved.append((body.x, body.theta))
+    assert moved[1][0] < moved[0][0]
+    assert moved[1][1] == pytest.approx(SLIP * moved[0][1], rel=0.02)
+    assert SLIP == 0.9
+
+
+def test_side_step_with_left() -> None:
+    body, js = standing()
+    walk = Walk()
+    walk_steps(body, js, walk, 4, left=0.02)
+    y0 = body.y
+    n = 10
+    walk_steps(body, js, walk, n, left=0.02)
+    assert body.fallen is None
+    assert body.y - y0 == pytest.approx(n * 0.02 * SLIP, rel=0.15)
+    assert abs(body.x) < 0.02
+
+
+@pytest.mark.parametrize("turn", [0.2, -0.2])
+def test_turning_changes_heading(turn: float) -> None:
+    body, js = standing()
+    walk = Walk()
+    walk_steps(body, js, walk, 4, turn=turn)
+    th0 = body.theta
+    n = 6
+    walk_steps(body, js, walk, n, turn=turn)
+    assert body.fallen is None
+    assert body.theta - th0 == pytest.approx(n * turn * SLIP, rel=0.15)
+
+
+def test_walk_with_everything_and_a_stop_stays_up() -> None:
+    body, js = standing()
+    walk = Walk()
+    walk_steps(body, js, walk, 8, 0.06, 0.02, 0.3)
+    walk_steps(body, js, walk, 8, -0.06, -0.02, -0.3)
+    for _ in range(300):
+        js.command(walk.tick(DT))
+        body.step(DT, js)
+    assert body.fallen is None
+    assert walk.standing
+    assert not js.clipped
+
+
+def test_walk_with_coronal_cop_phase_reset_stays_up_and_walks() -> None:
+    body, js = standing()
+    walk = Walk()
+    for _ in range(800):
+        left, right = body.foot_loads()
+        js.command(walk.tick(DT, 0.05, coronal_cop=(left - right) / (left + right)))
+        body.step(DT, js)
+    assert body.fallen is None
+    assert body.x > 0.5
+
+
+# --- sway and falls ------------------------------------------------------------------------
+
+
+def test_lifting_a_foot_without_shifting_weight_falls() -> None:
+    body, js = standing()
+    drive(body, js, 0.5, lambda t: legs(lh=STAND_HEIGHT - 0.03))
+    assert body.fallen is not None
+    assert body.fall_cause == "cop"
+
+
+def test_shifting_weight_first_allows_standing_on_one_leg_until_the_hip_rolls() -> None:
+    body, js = standing()
+    drive(body, js, 2.0, lambda t: legs(0.055 * min(1.0, t), 0.055 * min(1.0, t)))
+    assert body.fallen is None
+    assert body.cop_relative("R")[1] == pytest.approx(0.0, abs=0.01)  # over the right foot
+    drive(body, js, 1.0, lambda t: legs(0.055, 0.055, lh=STAND_HEIGHT - 0.03))
+    assert body.fallen is None
+    assert body.load_left == 0.0
+    assert body.support == "R"
+    assert sum(body.foot_sensors()["L"]) == 0.0
+    # A big hip roll on the stance leg swings the pelvis out beyond the sole.
+    tilted = legs(0.055, 0.055, lh=STAND_HEIGHT - 0.03)
+    tilted["RHipRoll"] -= 0.35
+    drive(body, js, 1.0, lambda t: tilted)
+    assert body.fallen is not None
+    assert body.fall_cause == "cop"
+
+
+@pytest.mark.parametrize(("feet_x", "side"), [(0.09, "back"), (-0.12, "front")])
+def test_leaning_beyond_the_soles_falls_that_way(feet_x: float, side: str) -> None:
+    body, js = standing()
+    low = STAND_HEIGHT - 0.03
+    drive(body, js, 1.0, lambda t: legs(lh=low, rh=low, lx=feet_x, rx=feet_x))
+    assert body.fallen == side
+
+
+def test_push_above_threshold_falls_by_direction() -> None:
+    body, _ = standing()
+    body.place(0.0, 0.0, 1.0)
+    assert body.push(30.0, 1.0)  # from behind, along the heading
+    assert body.fallen == "front"
+    assert body.fall_cause == "push"
+    body2, _ = standing()
+    assert body2.push(30.0, math.pi)  # heading 0, pushed backwards
+    assert body2.fallen == "back"
+
+
+def test_push_below_threshold_wobbles_but_stays_up() -> None:
+    body, js = standing()
+    x0, y0 = body.cop
+    assert not body.push(20.0, 0.5)
+    wobble = 0.0
+    for _ in range(200):
+        body.step(DT, js)
+        assert body.fallen is None
+        wobble = max(wobble, math.hypot(body.cop[0] - x0, body.cop[1] - y0))
+    assert wobble > 0.005  # the COP was kicked ...
+    assert body.cop == pytest.approx((x0, y0), abs=1e-3)  # ... and settled back
+
+
+def test_hard_collision_falls_soft_one_does_not() -> None:
+    body, js = standing()
+    assert not body.collide(0.2)
+    for _ in range(100):
+        body.step(DT, js)
+    assert body.fallen is None
+    assert body.collide(0.6)
+    assert body.fallen == "back"  # ran into something
+    assert body.fall_cause == "collision"
+
+
+def test_fallen_robot_does_not_move_and_its_imu_shows_it() -> None:
+    body, js = standing()
+    roll, pitch, ax, ay, az = body.imu()
+    assert (roll, pitch) == (0.0, 0.0) and az == pytest.approx(9.81)
+    assert ax == pytest.approx(0.0, abs=1e-9) and ay == pytest.approx(0.0, abs=1e-9)
+    body.push(40.0, 0.0)
+    walk = Walk()
+    before = (body.x, body.y, body.theta)
+    for _ in range(300):
+        js.command(walk.tick(DT, 0.06, 0.0, 0.2))
+        body.step(DT, js)
+    assert (body.x, body.y, body.theta) == before
+    roll, pitch, ax, _ay, az = body.imu()
+    assert pitch == pytest.approx(math.pi / 2)
+    assert ax == pytest.approx(-9.81) and az == pytest.approx(0.0, abs=1e-9)
+    assert body.foot_sensors() == {"L": (0.0,) * 4, "R": (0.0,) * 4}
+
+
+# --- getting up ----------------------------------------------------------------------------
+
+
+def fallen(side: str) -> tuple[RobotBody, JointState]:
+    body, js = standing()
+    body.place(1.0, -0.5, 0.3)
+    body.fall(side)  # type: ignore[arg-type]
+    for _ in range(60):
+        body.step(DT, js)
+    return body, js
+
+
+def play(
+    body: RobotBody,
+    js: JointState,
+    kind: str,
+    seconds: float,
+    speed: float = 1.0,
+    *,
+    look_around: bool = False,
+) -> float | None:
+    frames = getup_trajectory(kind)
+    t = 0.0
+    up_at = None
+    for _ in range(round(seconds / DT)):
+        t += DT
+        targets = interpolate(frames, t * speed)
+        if look_around:
+            targets["HeadYaw"] = math.sin(3.0 * t)
+        js.command(targets)
+        body.step(DT, js)
+        if up_at is None and body.fallen is None:
+            up_at = t
+    return up_at
+
+
+def test_getup_trajectories_are_seconds_long_and_within_limits() -> None:
+    for frames in (GETUP_FRONT, GETUP_BACK):
+        assert 3.0 <= frames[-1][0] <= 4.5
+        assert [t for t, _ in frames] == sorted(t for t, _ in frames)
+        for _, pose in frames:
+            assert len(pose) == 21
+            for name, v in pose.items():
+                lo, hi = LIMITS[name]
+                assert lo - 1e-9 <= v <= hi + 1e-9, name
+    with pytest.raises(ValueError):
+        getup_trajectory("side")
+
+
+@pytest.mark.parametrize("side", ["front", "back"])
+def test_matching_getup_stands_the_robot_up_after_its_duration(side: str) -> None:
+    body, js = fallen(side)
+    duration = getup_trajectory(side)[-1][0]
+    up_at = play(body, js, side, duration + 1.0, look_around=True)  # the head is free
+    assert up_at is not None
+    assert 0.8 * duration <= up_at <= duration + 0.3
+    assert body.fallen is None
+    assert body.getup_progress == 0
+    assert (body.x, body.y, body.theta) == pytest.approx((1.0, -0.5, 0.3), abs=0.01)
+    # It can walk again.
+    walk = Walk()
+    walk_steps(body, js, walk, 6, 0.05)
+    assert body.fallen is None
+    assert body.x > 1.05
+
+
+@pytest.mark.parametrize(("side", "wrong"), [("front", "back"), ("back", "front")])
+def test_wrong_getup_does_not_stand_the_robot_up(side: str, wrong: str) -> None:
+    body, js = fallen(side)
+    assert play(body, js, wrong, 6.0) is None
+    assert body.fallen == side
+    assert 0 < body.getup_progress < len(getup_trajectory(side))
+
+
+def test_stopping_halfway_or_rushing_does_not_stand_up_early() -> None:
+    body, js = fallen("front")
+    frames = getup_trajectory("front")
+    half = interpolate(frames, 2.0)
+    play(body, js, "front", 2.0)
+    for _ in range(300):
+        js.command(half)
+        body.step(DT, js)
+    assert body.fallen == "front"
+    duration = frames[-1][0]
+    body, js = fallen("front")
+    up_at = play(body, js, "front", duration, speed=1.5)
+    assert up_at is not None  # a brisker playback works, but not sooner:
+    assert up_at >= GETUP_MIN_FRACTION * (duration - frames[1][0])
+    assert up_at > duration / 1.5 + 0.2
+    body, js = fallen("front")
+    assert play(body, js, "front", duration + 2.0, speed=3.0) is None  # joints can't keep up
+    assert body.fallen == "front"
+
+
+# --- foot sensors --------------------------------------------------------------------------
+
+
+def test_foot_sensors_carry_the_weight_when_standing() -> None:
+    body, _ = standing()
+    fsr = body.foot_sensors()
+    assert body.support == "both"
+    total_l, total_r = sum(fsr["L"]), sum(fsr["R"])
+    assert total_l + total_r == pytest.approx(WEIGHT, rel=0.02)
+    assert total_l == pytest.approx(total_r, rel=0.05)
+    assert all(0.0 <= f <= FSR_MAX for f in fsr["L"] + fsr["R"])
+
+
+def test_foot_sensors_follow_the_stance_foot_while_walking() -> None:
+    body, js = standing()
+    walk = Walk()
+    walk_steps(body, js, walk, 4, 0.05)
+    seen = {"L": 0, "R": 0}
+    for _ in range(400):
+        js.command(walk.tick(DT, 0.05))
+        body.step(DT, js)
+        fsr = body.foot_sensors()
+        assert all(0.0 <= f <= FSR_MAX for f in fsr["L"] + fsr["R"])
+        load_l, load_r = body.foot_loads()
+        assert load_l + load_r == pytest.approx(WEIGHT)
+        if 0.4 < walk.phase < 0.6:
+            stance = walk.stance
+            swing = "R" if stance == "L" else "L"
+            assert sum(fsr[stance]) > 0.8 * WEIGHT
+            assert sum(fsr[swing]) == 0.0
+            seen[stance] += 1
+    assert seen["L"] > 10 and seen["R"] > 10
+
+
+# --- determinism ---------------------------------------------------------------------------
+
+
+def test_two_identical_runs_are_identical() -> None:
+    def run() -> list[tuple[float, ...]]:
+        body, js = standing()
+        walk = Walk()
+        out = []
+        for i in range(600):
+            turn = 0.2 if i > 300 else 0.0
+            js.command(walk.tick(DT, 0.05, 0.01, turn))
+            body.step(DT, js)
+            if i == 450:
+                body.push(10.0, 1.0)
+            fsr = body.foot_sensors()
+            out.append((body.x, body.y, body.theta, *body.cop, *fsr["L"], *fsr["R"], *body.imu()))
+        return out
+
+    assert run() == run()

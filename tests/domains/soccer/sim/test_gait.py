@@ -1,0 +1,184 @@
+"""The joint-level gaits: inverse kinematics, the stand and the rUNSWift-style walk."""
+
+from __future__ import annotations
+
+import itertools
+import math
+
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from taskhier.domains.soccer.sim.body import HIP_OFFSET_Y, STEP_CYCLE, foot_position
+from taskhier.domains.soccer.sim.gait import (
+    LEG_JOINTS,
+    LIFT_HEIGHT,
+    MAX_FORWARD,
+    STAND_HEIGHT,
+    Stand,
+    Walk,
+    leg_ik,
+    planar_ik,
+    stand_pose,
+)
+from taskhier.domains.soccer.sim.joints import JOINTS, LIMITS, JointState
+
+DT = 0.01
+
+
+def feet(targets: dict[str, float]) -> tuple[tuple[float, ...], tuple[float, ...]]:
+    return foot_position("L", targets), foot_position("R", targets)
+
+
+def test_planar_ik_keeps_the_sole_flat_and_reaches_the_target() -> None:
+    hip, knee, ankle = planar_ik(0.03, 0.17)
+    assert hip + knee + ankle == pytest.approx(0.0)
+    assert knee > 0.0
+    x = -(0.100 * math.sin(hip) + 0.1029 * math.sin(hip + knee))
+    z = 0.100 * math.cos(hip) + 0.1029 * math.cos(hip + knee)
+    assert (x, z) == pytest.approx((0.03, 0.17))
+    # Out of reach: the leg straightens towards the target.
+    hip, knee, _ = planar_ik(0.0, 0.5)
+    assert knee == pytest.approx(0.0, abs=1e-3) and hip == pytest.approx(0.0, abs=1e-3)
+
+
+@settings(max_examples=60, deadline=None)
+@given(
+    leg=st.sampled_from(["L", "R"]),
+    forward=st.floats(-0.06, 0.06),
+    left=st.floats(-0.03, 0.03),
+    lift=st.floats(0.0, 0.04),
+    yaw=st.floats(-0.3, 0.3),
+)
+def test_leg_ik_inverts_foot_position(
+    leg: str, forward: float, left: float, lift: float, yaw: float
+) -> None:
+    side = HIP_OFFSET_Y if leg == "L" else -HIP_OFFSET_Y
+    angles = leg_ik(leg, forward, side + left, STAND_HEIGHT - lift, yaw)  # type: ignore[arg-type]
+    got = foot_position(leg, angles)  # type: ignore[arg-type]
+    assert got == pytest.approx((forward, side + left, STAND_HEIGHT - lift, yaw), abs=1e-9)
+    assert angles["LHipYawPitch"] == pytest.approx(-yaw if leg == "L" else yaw)
+
+
+def test_stand_bends_the_knees_with_the_feet_under_the_hips() -> None:
+    targets = Stand().targets()
+    assert set(targets) == set(LEG_JOINTS)
+    assert 0.5 < targets["LKneePitch"] == targets["RKneePitch"] < 1.2
+    left, right = feet(targets)
+    assert left[:3] == pytest.approx((0.0, HIP_OFFSET_Y, STAND_HEIGHT))
+    assert right[:3] == pytest.approx((0.0, -HIP_OFFSET_Y, STAND_HEIGHT))
+    pose = stand_pose()
+    assert set(pose) == set(JOINTS)
+    assert all(LIMITS[n][0] <= v <= LIMITS[n][1] for n, v in pose.items())
+
+
+def test_walk_with_no_command_stands() -> None:
+    walk = Walk()
+    for _ in range(50):
+        assert walk.tick(DT) == pytest.approx(Stand().targets())
+    assert walk.standing and walk.step_count == 0
+
+
+def run_walk(
+    walk: Walk, seconds: float, forward: float = 0.0, left: float = 0.0, turn: float = 0.0
+) -> list[tuple[float, str, int, dict[str, float]]]:
+    out = []
+    for _ in range(round(seconds / DT)):
+        targets = walk.tick(DT, forward, left, turn)
+        out.append((walk.phase, walk.stance, walk.step_count, targets))
+    return out
+
+
+def test_support_alternates_every_step_cycle_and_the_swing_foot_lifts() -> None:
+    walk = Walk()
+    ticks = run_walk(walk, 6.0, 0.05)
+    changes = [i for i in range(1, len(ticks)) if ticks[i][1] != ticks[i - 1][1]]
+    gaps = {round((b - a) * DT, 2) for a, b in itertools.pairwise(changes)}
+    assert gaps == {STEP_CYCLE}
+    # In steady state: mid-step the swing foot is LIFT_HEIGHT up, following (1 - cos)/2.
+    for phase, stance, count, targets in ticks:
+        if count < 4:
+            continue
+        left, right = feet(targets)
+        stance_h, swing_h = (left[2], right[2]) if stance == "L" else (right[2], left[2])
+        assert stance_h == pytest.approx(STAND_HEIGHT)
+        expected = LIFT_HEIGHT * (1 - math.cos(2 * math.pi * phase)) / 2
+        assert stance_h - swing_h == pytest.approx(expected, abs=1e-9)
+
+
+def test_stance_foot_moves_back_while_the_swing_foot_moves_forward() -> None:
+    walk = Walk()
+    ticks = run_walk(walk, 4.0, 0.05)
+    start = next(i for i, t in enumerate(ticks) if t[2] == 6)
+    end = next(i for i, t in enumerate(ticks) if t[2] == 7) - 1
+    stance = ticks[start][1]
+    first, last = feet(ticks[start][3]), feet(ticks[end][3])
+    s = 0 if stance == "L" else 1
+    assert first[s][0] == pytest.approx(0.025, abs=2e-3)
+    assert last[s][0] == pytest.approx(-0.025, abs=2e-3)
+    assert first[1 - s][0] == pytest.approx(-0.025, abs=2e-3)
+    assert last[1 - s][0] == pytest.approx(0.025, abs=2e-3)
+
+
+def test_left_uses_hip_roll_and_turn_uses_hip_yaw_pitch() -> None:
+    walk = Walk()
+    rolls = [t[3]["LHipRoll"] for t in run_walk(walk, 4.0, 0.0, 0.02)[200:]]
+    walk2 = Walk()
+    rolls0 = [t[3]["LHipRoll"] for t in run_walk(walk2, 4.0, 0.0, 1e-9)[200:]]
+    assert max(abs(a - b) for a, b in zip(rolls, rolls0, strict=True)) > 0.04
+    walk3 = Walk()
+    hyps = [t[3]["LHipYawPitch"] for t in run_walk(walk3, 4.0, 0.0, 0.0, 0.3)[200:]]
+    assert max(hyps) == pytest.approx(0.15, abs=0.01)
+    assert min(hyps) == pytest.approx(-0.15, abs=0.01)
+    assert all(t[3]["LHipYawPitch"] == 0.0 for t in run_walk(Walk(), 2.0, 0.05))
+
+
+def test_weight_shift_rocks_both_hip_rolls_together() -> None:
+    walk = Walk()
+    ticks = run_walk(walk, 4.0, 0.05)[200:]
+    rolls = [(t[3]["LHipRoll"], t[3]["RHipRoll"]) for t in ticks]
+    assert max(r[0] for r in rolls) > 0.1 and min(r[0] for r in rolls) < -0.1
+    # Without a side-step both feet shift together relative to their hips (the swing leg,
+    # being shorter, needs a little more roll for the same shift).
+    for t in ticks:
+        left, right = feet(t[3])
+        assert left[1] - HIP_OFFSET_Y == pytest.approx(right[1] + HIP_OFFSET_Y, abs=1e-9)
+
+
+def test_commands_are_clamped_and_targets_stay_within_limits() -> None:
+    js = JointState(stand_pose())
+    walk = Walk()
+    for _ in range(400):
+        js.command(walk.tick(DT, 1.0, 1.0, 1.0))
+    assert not js.clipped
+    assert walk.command[0] == MAX_FORWARD
+
+
+def test_walk_winds_down_to_a_stand() -> None:
+    walk = Walk()
+    run_walk(walk, 3.0, 0.05, 0.01, 0.1)
+    assert not walk.standing
+    ticks = run_walk(walk, 3.0)
+    assert walk.standing
+    assert ticks[-1][3] == pytest.approx(Stand().targets())
+
+
+def test_phase_reset_on_the_coronal_cop_crossing_ends_the_step_early() -> None:
+    walk = Walk()
+    run_walk(walk, 2.0, 0.05)
+    while walk.phase > 0.05:  # run to the start of a step
+        walk.tick(DT, 0.05)
+    count = walk.step_count
+    towards_stance = 1.0 if walk.stance == "L" else -1.0
+    while walk.phase < 0.8:
+        walk.tick(DT, 0.05, coronal_cop=towards_stance)
+    assert walk.step_count == count
+    walk.tick(DT, 0.05, coronal_cop=-towards_stance)  # crossed to the swing side
+    assert walk.step_count == count + 1
+    assert walk.phase == 0.0
+
+
+def test_walk_is_deterministic() -> None:
+    a = run_walk(Walk(), 3.0, 0.04, 0.01, 0.2)
+    b = run_walk(Walk(), 3.0, 0.04, 0.01, 0.2)
+    assert a == b
