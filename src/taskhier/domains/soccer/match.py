@@ -1,0 +1,129 @@
+"""Play a match in one process, in lockstep: every 10 ms each controller gets its frame and
+answers with joint targets, then the world steps. The GameController's packets still go
+through the real encoder and decoder."""
+
+from __future__ import annotations
+
+import json
+import math
+import time
+from collections.abc import Callable, Mapping
+from dataclasses import dataclass
+from typing import IO, Any
+
+from taskhier.domains.soccer.gamecontroller.controller import MatchRules
+from taskhier.domains.soccer.gamecontroller.protocol import GameState
+from taskhier.domains.soccer.sim.interface import TICK, Controller, JointCommand, SensorFrame
+from taskhier.domains.soccer.sim.world import World
+
+#: A team: (team number, attack direction in radians, player number) → controller.
+TeamFactory = Callable[[int, float, int], Controller]
+HALF_TIME_PAUSE = 2.0
+
+
+@dataclass(frozen=True)
+class MatchResult:
+    """The outcome of a match."""
+
+    score: dict[str, int]
+    falls: int
+    getups: int
+    penalties: int
+    outs: int
+    clipped: int
+    simulated_seconds: float
+    wall_seconds: float
+    goals: list[tuple[float, str]]
+
+    @property
+    def realtime_factor(self) -> float:
+        """Simulated seconds per wall-clock second."""
+        return self.simulated_seconds / self.wall_seconds if self.wall_seconds > 0 else 0.0
+
+    def to_json(self) -> dict[str, Any]:
+        return {
+            "score": self.score,
+            "falls": self.falls,
+            "getups": self.getups,
+            "penalties": self.penalties,
+            "outs": self.outs,
+            "clipped_joint_commands": self.clipped,
+            "simulated_seconds": round(self.simulated_seconds, 3),
+            "wall_seconds": round(self.wall_seconds, 3),
+            "realtime_factor": round(self.realtime_factor, 2),
+            "goals": [[round(t, 2), team] for t, team in self.goals],
+        }
+
+
+def play_match(
+    team_a: TeamFactory,
+    team_b: TeamFactory,
+    *,
+    rules: MatchRules | None = None,
+    seed: int = 0,
+    record: IO[str] | None = None,
+    on_tick: Callable[[World], None] | None = None,
+) -> MatchResult:
+    """Play until the GameController says FINISHED; the referee restarts after half-time.
+
+    `record` receives the match log as JSON Lines: one line per simulated second with the
+    physical state, and one per event (goal, fall, penalty, ball out, state change).
+    """
+    world = World(seed=seed, rules=rules)
+    controllers: dict[str, Controller] = {}
+    for robot in world.robots.values():
+        factory, attack = (team_a, 0.0) if robot.team == "A" else (team_b, math.pi)
+        controllers[robot.name] = factory(robot.team_number, attack, robot.player)
+    started = time.perf_counter()
+    world.start()
+    frames: Mapping[str, SensorFrame] = world.step({})
+    half_time_since: float | None = None
+    logged = 0
+    ticks = 0
+    while world.gc.state is not GameState.FINISHED:
+        commands = {name: controllers[name].act(frame) for name, frame in frames.items()}
+        frames = world.step(commands)
+        ticks += 1
+        if world.gc.state is GameState.INITIAL:
+            half_time_since = world.time if half_time_since is None else half_time_since
+            if world.time - half_time_since >= HALF_TIME_PAUSE:
+                world.start()
+                half_time_since = None
+        if record is not None:
+            logged = _record(record, world, ticks, logged)
+        if on_tick is not None:
+            on_tick(world)
+    wall = time.perf_counter() - started
+    stats = world.stats
+    return MatchResult(
+        score=world.score(),
+        falls=stats.falls,
+        getups=stats.getups,
+        penalties=stats.penalties,
+        outs=stats.outs,
+        clipped=world.clipped(),
+        simulated_seconds=world.time,
+        wall_seconds=wall,
+        goals=list(stats.goals),
+    )
+
+
+def _record(out: IO[str], world: World, ticks: int, logged: int) -> int:
+    for when, what in world.log[logged:]:
+        out.write(json.dumps({"t": round(when, 2), "event": what}) + "\n")
+    for when, what in world.gc.events:
+        if abs(when - world.time) < TICK / 2:
+            out.write(json.dumps({"t": round(when, 2), "game": what}) + "\n")
+    if ticks % round(1 / TICK) == 0:
+        out.write(json.dumps({"t": round(world.time, 2), "state": world.snapshot()}) + "\n")
+    return len(world.log)
+
+
+def standing_team(team_number: int, attack: float, player: int) -> Controller:
+    """A team that only stands (a control for tests and benchmarks)."""
+    return _Stand()
+
+
+class _Stand:
+    def act(self, frame: SensorFrame) -> JointCommand:
+        return JointCommand()

@@ -1,0 +1,91 @@
+"""The simulated match: rules applied to real bodies and a real ball."""
+
+import math
+
+import pytest
+
+from taskhier.domains.soccer.gamecontroller import GameState, GameStateReceiver, Penalty
+from taskhier.domains.soccer.gamecontroller.controller import MatchRules
+from taskhier.domains.soccer.sim.world import World
+
+RULES = MatchRules(half_seconds=60.0, ready_seconds=1.0, set_seconds=0.5)
+
+
+def playing_world(seed: int = 0) -> World:
+    world = World(seed=seed, rules=RULES)
+    world.start()
+    while world.gc.state is not GameState.PLAYING:
+        world.step({})
+    return world
+
+
+def test_a_ball_into_the_goal_scores_and_the_other_team_kicks_off() -> None:
+    world = playing_world()
+    world.ball.place(2.5, 0.2)
+    world.ball.kick(0.0, 3.0)
+    for _ in range(100):
+        world.step({})
+    assert world.score() == {"A": 1, "B": 0}
+    assert world.gc.state in (GameState.READY, GameState.SET)
+    assert world.gc.kicking_team == world.team_numbers["B"]
+    assert world.ball.position == pytest.approx(world.field.kickoff_spot())
+
+
+def test_a_ball_out_over_the_touch_line_is_put_back_on_the_field() -> None:
+    world = playing_world()
+    world.ball.place(0.5, 1.9)
+    world.ball.kick(math.pi / 2, 2.0)
+    for _ in range(50):
+        world.step({})
+    assert world.stats.outs == 1
+    assert world.field.inside_field(world.ball.x, world.ball.y)
+
+
+def test_a_robot_leaving_the_field_sits_out_thirty_seconds() -> None:
+    world = playing_world()
+    robot = world.robots["B2"]
+    robot.body.place(0.0, -(world.field.half_width + 0.5), 0.0)
+    robot.pose = (robot.body.x, robot.body.y, 0.0)
+    world.step({})
+    assert robot.penalised and world.stats.penalties == 1
+    assert world.gc.penalty_of(robot.team_number, 2) is Penalty.LEAVING_THE_FIELD
+    for _ in range(2990):
+        world.step({})
+    assert robot.penalised
+    for _ in range(20):
+        world.step({})
+    assert not robot.penalised
+    assert world.field.inside_field(robot.body.x, robot.body.y + 0.01)
+
+
+def test_robots_read_the_game_state_from_real_packets() -> None:
+    world = World(seed=0, rules=RULES)
+    receiver = GameStateReceiver(team_number=world.team_numbers["A"])
+    world.start()
+    for _ in range(200):
+        for packet in world.step({})["A1"].game_packets:
+            receiver.feed(packet, world.time)
+    assert receiver.state is GameState.PLAYING
+    assert receiver.accepted >= 4 and not receiver.rejected
+
+
+def test_a_hard_collision_makes_robots_fall() -> None:
+    world = playing_world()
+    a, b = world.robots["A2"], world.robots["B2"]
+    a.body.place(0.0, 0.0, 0.0)
+    b.body.place(0.15, 0.0, math.pi)
+    a.pose, b.pose = (0.0, 0.0, 0.0), (0.15, 0.0, math.pi)
+    a.velocity, b.velocity = (0.6, 0.0), (-0.6, 0.0)
+    world._collide_robots()
+    assert a.body.fallen is not None and b.body.fallen is not None
+
+
+def test_the_same_seed_gives_the_same_match() -> None:
+    runs = []
+    for _ in range(2):
+        world = playing_world(seed=3)
+        world.ball.kick(0.7, 1.5)
+        for _ in range(300):
+            frames = world.step({})
+        runs.append((world.snapshot(), frames["A2"].sightings))
+    assert runs[0] == runs[1]
