@@ -64,7 +64,9 @@ def test_bad_arguments_are_explained(capsys: pytest.CaptureFixture[str]) -> None
     assert "No such file" in capsys.readouterr().err
 
 
-@pytest.mark.parametrize("command", [[], ["fourroom"], ["graph"], ["show"], ["learn"], ["solve"]])
+@pytest.mark.parametrize(
+    "command", [[], ["fourroom"], ["graph"], ["show"], ["learn"], ["solve"], ["soccer"]]
+)
 def test_every_command_has_help(command: list[str]) -> None:
     out = subprocess.run(
         [sys.executable, "-m", "taskhier", *command, "--help"],
@@ -158,3 +160,26 @@ def test_learn_knows_the_concurrent_domains(capsys: pytest.CaptureFixture[str]) 
 def test_solve_only_domains_refuse_to_learn(capsys: pytest.CaptureFixture[str]) -> None:
     assert main(["learn", "twotaxi"]) == 2
     assert "exact solver only" in capsys.readouterr().err
+
+
+def test_soccer_plays_a_short_match(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    picture, record = tmp_path / "end.png", tmp_path / "match.jsonl"
+    args = [
+        "soccer",
+        "--team-a",
+        "stand",
+        "--team-b",
+        "stand",
+        "--half-seconds",
+        "2",
+        "--json",
+        "--picture",
+        str(picture),
+        "--record",
+        str(record),
+    ]
+    assert main(args) == 0
+    data = json.loads(capsys.readouterr().out)
+    assert data["score"] == {"A": 0, "B": 0} and data["realtime_factor"] > 1
+    assert picture.read_bytes()[:4] == b"\x89PNG"
+    assert '"FINISHED: final whistle"' in record.read_text()

@@ -20,6 +20,11 @@ from taskhier.domains.fourroom.env import FourRoomEnv
 from taskhier.domains.fourroom.hierarchy import build_house
 from taskhier.domains.fourroom.run import run_episode
 from taskhier.domains.learning_domains import DOMAINS
+from taskhier.domains.soccer.gamecontroller.controller import MatchRules
+from taskhier.domains.soccer.gamecontroller.protocol import GameState
+from taskhier.domains.soccer.match import TeamFactory, play_match, standing_team
+from taskhier.domains.soccer.sim.render import render
+from taskhier.domains.soccer.sim.world import World
 from taskhier.domains.taxi.hierarchy import build_taxi
 from taskhier.execution.trace import TickRecord, TraceWriter, read_trace
 from taskhier.learning import checkpoint
@@ -36,6 +41,8 @@ from taskhier.viz.dot import hierarchy_to_dot
 from taskhier.viz.plots import plot_curves
 from taskhier.viz.terminal import print_tick
 
+#: Teams that `taskhier soccer` can field.
+TEAMS: dict[str, TeamFactory] = {"stand": standing_team}
 #: Hierarchies that `taskhier graph NAME` can draw.
 GRAPHS: dict[str, Callable[[], Hierarchy]] = {"fourroom": build_house, "taxi": build_taxi}
 
@@ -163,7 +170,48 @@ def build_parser() -> argparse.ArgumentParser:
     show.add_argument("--tick", type=int, metavar="T", help="print only tick T")
     show.set_defaults(handler=_run_show)
     _add_learning_commands(commands)
+    _add_soccer_command(commands)
     return parser
+
+
+def _add_soccer_command(commands: Any) -> None:
+    soccer = commands.add_parser(
+        "soccer",
+        help="play a simulated RoboCup SPL 2010 match (3 v 3 Nao robots)",
+        description="Play a match in one process, in lockstep at 100 Hz, and print the score, "
+        "falls, get-ups, penalties, wall time and the real-time factor.",
+    )
+    soccer.add_argument("--halves", type=_positive, default=2, help="halves (default: 2)")
+    soccer.add_argument(
+        "--half-seconds",
+        type=float,
+        default=600.0,
+        help="length of a half in simulated seconds (default: 600)",
+    )
+    soccer.add_argument("--seed", type=int, default=0, help="random seed (default: 0)")
+    soccer.add_argument(
+        "--team-a",
+        choices=sorted(TEAMS),
+        default="simple",
+        help="team A, attacking +x (default: simple)",
+    )
+    soccer.add_argument(
+        "--team-b", choices=sorted(TEAMS), default="simple", help="team B (default: simple)"
+    )
+    soccer.add_argument(
+        "--record",
+        type=Path,
+        metavar="FILE",
+        help="write the match log (JSON Lines: states every second, events)",
+    )
+    soccer.add_argument(
+        "--picture",
+        type=Path,
+        metavar="FILE.png",
+        help="write a top-down picture of the final moment",
+    )
+    soccer.add_argument("--json", action="store_true", help="print the result as one JSON object")
+    soccer.set_defaults(handler=_run_soccer)
 
 
 def _add_learning_commands(commands: Any) -> None:
@@ -451,6 +499,72 @@ def _run_learn(args: argparse.Namespace) -> int:
         value = data.get(key)
         table.add_row(key.replace("_", " "), "—" if value is None else f"{value:.6g}")
     table.add_row("seeds", str(len(finished)))
+    Console().print(table)
+    return 0
+
+
+def _run_soccer(args: argparse.Namespace) -> int:
+    if args.half_seconds <= 0:
+        raise ValueError(f"--half-seconds must be positive, got {args.half_seconds}")
+    rules = MatchRules(halves=args.halves, half_seconds=args.half_seconds)
+    console = Console(stderr=True)
+    total = rules.halves * rules.half_seconds
+    record = args.record.open("w", encoding="utf-8") if args.record else None
+    last: list[World] = []
+    columns = (
+        TextColumn("{task.description}"),
+        BarColumn(),
+        TextColumn("{task.fields[score]}"),
+        TimeRemainingColumn(),
+    )
+    try:
+        with Progress(*columns, console=console, disable=args.json) as progress:
+            task = progress.add_task(f"{args.team_a} v {args.team_b}", total=total, score="")
+
+            def show(world: World) -> None:
+                if not last:
+                    last.append(world)
+                if world.gc.state is GameState.PLAYING and round(world.time * 100) % 50 == 0:
+                    played = (world.gc.half - 1) * rules.half_seconds + (
+                        rules.half_seconds - world.gc.secs_remaining
+                    )
+                    score = world.score()
+                    progress.update(
+                        task, completed=played, score=f"A {score['A']} : {score['B']} B"
+                    )
+
+            result = play_match(
+                TEAMS[args.team_a],
+                TEAMS[args.team_b],
+                rules=rules,
+                seed=args.seed,
+                record=record,
+                on_tick=show,
+            )
+    finally:
+        if record is not None:
+            record.close()
+    data = result.to_json()
+    data.update(seed=args.seed, team_a=args.team_a, team_b=args.team_b)
+    if args.picture is not None and last:
+        render(last[0], args.picture)
+        data["picture"] = str(args.picture)
+    if args.json:
+        print(json.dumps(data))
+        return 0
+    table = Table(title=f"{args.team_a} (A) v {args.team_b} (B)", show_header=False)
+    table.add_row("score", f"A {result.score['A']} : {result.score['B']} B")
+    for key in (
+        "falls",
+        "getups",
+        "penalties",
+        "outs",
+        "clipped_joint_commands",
+        "simulated_seconds",
+        "wall_seconds",
+        "realtime_factor",
+    ):
+        table.add_row(key.replace("_", " "), str(data[key]))
     Console().print(table)
     return 0
 
