@@ -25,6 +25,7 @@ from taskhier.domains.soccer.gamecontroller.protocol import GameState
 from taskhier.domains.soccer.match import TeamFactory, play_match, standing_team
 from taskhier.domains.soccer.sim.render import render
 from taskhier.domains.soccer.sim.world import World
+from taskhier.domains.soccer.teams.simple import simple_team
 from taskhier.domains.taxi.hierarchy import build_taxi
 from taskhier.execution.trace import TickRecord, TraceWriter, read_trace
 from taskhier.learning import checkpoint
@@ -42,7 +43,7 @@ from taskhier.viz.plots import plot_curves
 from taskhier.viz.terminal import print_tick
 
 #: Teams that `taskhier soccer` can field.
-TEAMS: dict[str, TeamFactory] = {"stand": standing_team}
+TEAMS: dict[str, TeamFactory] = {"stand": standing_team, "simple": simple_team}
 #: Hierarchies that `taskhier graph NAME` can draw.
 GRAPHS: dict[str, Callable[[], Hierarchy]] = {"fourroom": build_house, "taxi": build_taxi}
 

@@ -17,13 +17,13 @@ def test_it_passes_pettingzoos_parallel_api_test() -> None:
 
 def test_observations_actions_and_the_end_of_a_match() -> None:
     env = SoccerParallelEnv(RULES, seed=2)
-    observations, infos = env.reset()
+    observations, _ = env.reset()
     assert set(observations) == {"A1", "A2", "A3", "B1", "B2", "B3"}
     assert observations["A1"].shape == (OBSERVATION_SIZE,)
     stand = np.array([stand_pose()[j] for j in JOINTS], dtype=np.float32)
     steps = 0
     while env.agents:
-        observations, rewards, terminations, _, _ = env.step(dict.fromkeys(env.agents, stand))
+        _, _, terminations, _, _ = env.step(dict.fromkeys(env.agents, stand))
         steps += 1
         assert steps < 2000
     assert all(terminations.values())

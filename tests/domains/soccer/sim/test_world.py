@@ -80,6 +80,18 @@ def test_a_hard_collision_makes_robots_fall() -> None:
     assert a.body.fallen is not None and b.body.fallen is not None
 
 
+def test_robots_standing_in_contact_do_not_keep_falling() -> None:
+    world = playing_world()
+    a, b = world.robots["A2"], world.robots["B2"]
+    a.body.place(0.0, 0.0, 0.0)
+    b.body.place(0.19, 0.0, math.pi)
+    a.pose, b.pose = (0.0, 0.0, 0.0), (0.19, 0.0, math.pi)
+    for _ in range(200):
+        world.step({})
+    assert a.body.fallen is None and b.body.fallen is None
+    assert math.hypot(a.body.x - b.body.x, a.body.y - b.body.y) >= 0.199
+
+
 def test_the_same_seed_gives_the_same_match() -> None:
     runs = []
     for _ in range(2):

@@ -94,6 +94,7 @@ class World:
         self.stats = MatchStats()
         self.log: list[tuple[float, str]] = []
         self._last_packet: float | None = None
+        self._touching: set[tuple[str, str]] = set()
         self._pending: tuple[bytes, ...] = ()
         self.robots: dict[str, SimRobot] = {}
         for index, (team, player) in enumerate(
@@ -201,7 +202,10 @@ class World:
         return forward, left, turn
 
     def _collide_robots(self) -> None:
+        """Keep robots apart; the tick two robots first touch is an impact, and its closing
+        speed (along the line between them) may make them fall."""
         active = [r for r in self.robots.values() if not r.penalised]
+        touching: set[tuple[str, str]] = set()
         for i, a in enumerate(active):
             for b in active[i + 1 :]:
                 dx, dy = b.body.x - a.body.x, b.body.y - a.body.y
@@ -209,14 +213,19 @@ class World:
                 overlap = 2 * ROBOT_RADIUS - distance
                 if overlap <= 0:
                     continue
+                touching.add((a.name, b.name))
                 nx, ny = (dx / distance, dy / distance) if distance > 1e-9 else (1.0, 0.0)
-                speed = math.hypot(a.velocity[0] - b.velocity[0], a.velocity[1] - b.velocity[1])
+                if (a.name, b.name) not in self._touching:
+                    closing = (a.velocity[0] - b.velocity[0]) * nx + (
+                        a.velocity[1] - b.velocity[1]
+                    ) * ny
+                    for robot, direction in ((a, math.atan2(ny, nx)), (b, math.atan2(-ny, -nx))):
+                        if robot.body.fallen is None and closing > 0:
+                            robot.body.collide(closing, direction)
                 for robot, sign in ((a, -0.5), (b, 0.5)):
-                    body = robot.body
-                    if body.fallen is None:
-                        body.collide(speed, math.atan2(sign * ny, sign * nx))
-                    if body.fallen is None:
+                    if robot.body.fallen is None:
                         self._shift(robot, sign * overlap * nx, sign * overlap * ny)
+        self._touching = touching
 
     @staticmethod
     def _shift(robot: SimRobot, dx: float, dy: float) -> None:

@@ -1,0 +1,849 @@
+"""The baseline "simple" team: walk at the ball and kick it towards the opponent goal.
+
+Each robot's controller is a taskhier task-hierarchy run by an :class:`~taskhier.Engine` in
+polling mode, one engine tick per :class:`SensorFrame` (100 Hz). Around the engine,
+:class:`SimpleRobot` keeps what a Nao's lower layers would: a :class:`GameStateReceiver` fed
+with the frame's GameController packets, a small :class:`WorldModel` (ball and goal), a
+:class:`FallDetector` on the IMU and the walk generator (:class:`~.gait.Walk`). Each tick it
+puts what it knows in the engine's sensors, ticks the engine, and merges the effector values
+of the primitive leaves (joint-group dicts) into one :class:`JointCommand`.
+
+The hierarchy (⊗ concurrent; every module decides every tick, as polling does)::
+
+    Robot ─┬─ GetUp                      fallen: play the get-up keyframes to their end
+           ├─ Stand ── Head ⊗ legs ⊗ arms  not PLAYING, or penalised: stand (look in SET)
+           └─ Play  ── Head ⊗ Body ⊗ arms
+                       Head: Track (yaw = ball bearing) | Scan (sweep)
+                       Body ─┬─ Avoid     a robot close in front or beside: step away
+                             ├─ Search    ball unseen > 2 s: turn in place
+                             ├─ Circle    near the ball, goal far off to one side: walk round it
+                             ├─ Approach  walk to the kick spot behind the ball (nearer foot)
+                             └─ Kick      wind the walk down, then play the kick keyframes
+
+Every leaf is a :class:`~taskhier.Primitive` whose value is a function of its module's state:
+the leg leaves tick the one :class:`~.gait.Walk` (whose state thus persists across ticks and
+modules; only one leg leaf runs per tick, which the engine checks) or read keyframes.
+
+Effectors are joint groups: ``"head"``, ``"arms"`` and ``"legs"``, each a dict of joint
+targets. Perception flows up through blocks: ``Robot`` reads ``GetUp``'s block (is a get-up
+under way), ``Body`` reads ``Approach``'s (is the ball at a kick spot, for which foot) and
+``Kick``'s (is a kick under way), so a kick or a get-up, once begun, is played to its end
+although the parent re-decides every tick.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable, Mapping
+from dataclasses import dataclass
+from typing import Any, Final, Literal
+
+from taskhier.core.actions import Concurrent, Invoke, Primitive
+from taskhier.core.exits import Exit
+from taskhier.core.hierarchy import Hierarchy
+from taskhier.core.module import Module
+from taskhier.domains.soccer.gamecontroller.protocol import GameState
+from taskhier.domains.soccer.gamecontroller.receiver import GameStateReceiver
+from taskhier.domains.soccer.sim.body import (
+    SLIP,
+    FallSide,
+    foot_position,
+    getup_trajectory,
+    interpolate,
+)
+from taskhier.domains.soccer.sim.field import DEFAULT_FIELD
+from taskhier.domains.soccer.sim.gait import (
+    LEG_JOINTS,
+    MAX_FORWARD,
+    MAX_LEFT,
+    MAX_TURN,
+    Walk,
+    stand_pose,
+)
+from taskhier.domains.soccer.sim.interface import TICK, JointCommand, SensorFrame
+from taskhier.domains.soccer.sim.joints import LIMITS
+from taskhier.domains.soccer.teams.motions import KICK_LEFT, KICK_RIGHT, MotionPlayer, duration
+from taskhier.execution.engine import Engine
+from taskhier.execution.instance import Instance
+
+Leg = Literal["L", "R"]
+
+SENSORS: Final = (
+    "time",
+    "game_state",
+    "penalised",
+    "fallen",
+    "ball_distance",
+    "ball_bearing",
+    "ball_age",
+    "ball_feet",
+    "goal_bearing",
+    "obstacle",
+)
+
+#: |IMU pitch| (rad) beyond which the robot counts as fallen (upright it reads 0).
+FALL_PITCH: Final = 0.7
+#: Seconds without a sighting after which the head scans and the body searches.
+HEAD_LOST: Final = 1.0
+BALL_LOST: Final = 2.0
+#: Smoothing of ball sightings (weight of a new one) and goal-post sightings.
+BALL_GAIN: Final = 0.4
+POST_GAIN: Final = 0.3
+POST_MEMORY: Final = 5.0
+_GOAL_HALF: Final = DEFAULT_FIELD.goal_width / 2.0
+
+#: Where the ball should be for a kick, relative to the point midway between the feet:
+#: KICK_X ahead, KICK_Y to the kicking foot's side (where the kick's shifted foot swings).
+KICK_X: Final = 0.14
+KICK_Y: Final = 0.055
+#: Tolerances of that spot: ahead between KICK_X - KICK_BEHIND and KICK_X + KICK_AHEAD.
+KICK_BEHIND: Final = 0.02
+KICK_AHEAD: Final = 0.035
+KICK_SIDE: Final = 0.025
+#: A kick decided on goes ahead if the ball is still within the tolerances × this after the
+#: walk has stopped (hysteresis against aborting on noise).
+KICK_SLACK: Final = 1.6
+#: The kicking foot changes when the ball is this far (m) to the other side of the middle.
+LEG_SWITCH: Final = 0.02
+#: Near the ball, walk round it when the goal is more than this off the heading (rad)...
+CIRCLE_START: Final = 0.6
+#: ...until it is within this.
+CIRCLE_STOP: Final = 0.25
+CIRCLE_NEAR: Final = 0.45
+CIRCLE_RADIUS: Final = 0.25
+SEARCH_TURN: Final = 0.3
+#: A robot seen within this distance (m, centre to centre; robots touch at 0.2) and bearing
+#: (rad) is stepped away from; sightings of robots are kept this long (s).
+AVOID_DISTANCE: Final = 0.33
+AVOID_CLEAR: Final = 0.42
+AVOID_BEARING: Final = 1.3
+OBSTACLE_MEMORY: Final = 5.0
+
+#: Field heading of a robot returning from a penalty (it comes in from a touch line, facing
+#: the field; the simulator uses the −y touch line) and of robots in SET (the attack direction).
+RETURN_HEADING: Final = math.pi / 2.0
+
+_YAW_LIMIT: Final = 1.9
+_PITCH_LOW, _PITCH_HIGH = LIMITS["HeadPitch"]
+_CAMERA_HEIGHT: Final = 0.48
+_TOP_TILT: Final = math.radians(1.2)
+_BOTTOM_TILT: Final = math.radians(40.0)
+
+_STAND_POSE: Final = stand_pose()
+ARMS: Final[dict[str, float]] = {
+    name: v for name, v in _STAND_POSE.items() if "Shoulder" in name or "Elbow" in name
+}
+HEAD_CENTRE: Final[dict[str, float]] = {"HeadYaw": 0.0, "HeadPitch": 0.0}
+_HEAD_JOINTS: Final = ("HeadYaw", "HeadPitch")
+_ARM_JOINTS: Final = tuple(ARMS)
+
+
+def _clip(v: float, lo: float, hi: float) -> float:
+    return lo if v < lo else hi if v > hi else v
+
+
+def _wrap(a: float) -> float:
+    return math.remainder(a, 2.0 * math.pi)
+
+
+# --- perception around the engine ---------------------------------------------------------
+
+
+class FallDetector:
+    """Fallen front or back from the IMU pitch (positive leaning forwards)."""
+
+    __slots__ = ("threshold",)
+
+    def __init__(self, threshold: float = FALL_PITCH) -> None:
+        self.threshold = float(threshold)
+
+    def __call__(self, imu: tuple[float, float, float, float, float]) -> FallSide | None:
+        pitch = imu[1]
+        if pitch > self.threshold:
+            return "front"
+        if pitch < -self.threshold:
+            return "back"
+        return None
+
+
+class WorldModel:
+    """The ball and the opponent goal, relative to the robot, kept between sightings.
+
+    The ball is a point ``(x, y)`` in the robot frame (the pelvis), moved by the odometry
+    every tick (scaled by the feet's known :data:`~.body.SLIP`) and pulled towards each
+    sighting by :data:`BALL_GAIN`. :meth:`ball_feet` gives it relative to the point midway
+    between the feet instead, from the leg kinematics of the measured joints: unlike the
+    pelvis, that point does not rock from side to side with the walk, so foot placement uses it.
+
+    The opponent goal's two posts are tracked the same way (ident ``<prefix>0`` is the post at
+    field y = −w/2, ``<prefix>1`` the one at +w/2, as the simulator names them). The goal
+    bearing is towards their midpoint when both were seen in the last :data:`POST_MEMORY` s;
+    from one post, towards the point w/2 beside it along the field's y axis (from the heading
+    estimate); with none, the attack direction relative to the heading, which is integrated
+    from the odometry and starts at the attack direction (robots start facing it).
+    """
+
+    __slots__ = (
+        "attack",
+        "ball_seen",
+        "ball_x",
+        "ball_y",
+        "feet_x",
+        "feet_y",
+        "heading",
+        "obstacles",
+        "opponent",
+        "post_seen",
+        "post_x",
+        "post_y",
+    )
+
+    def __init__(self, attack_direction: float, opponent_posts: str) -> None:
+        self.attack = float(attack_direction)
+        self.opponent = opponent_posts
+        self.heading = self.attack
+        self.ball_x = 1.0
+        self.ball_y = 0.0
+        self.ball_seen: float | None = None
+        self.feet_x = 0.0
+        self.feet_y = 0.0
+        self.post_x = [0.0, 0.0]
+        self.post_y = [0.0, 0.0]
+        self.post_seen: list[float | None] = [None, None]
+        #: Robots seen, by ident: [x, y, time seen], moved with the odometry.
+        self.obstacles: dict[str, list[float]] = {}
+
+    def update(self, frame: SensorFrame) -> None:
+        """Take one frame: odometry, joint angles (for the feet) and sightings."""
+        joints = frame.joints
+        if joints:
+            lx, ly, _, _ = foot_position("L", joints)
+            rx, ry, _, _ = foot_position("R", joints)
+            self.feet_x = 0.5 * (lx + rx)
+            self.feet_y = 0.5 * (ly + ry)
+        forward, left, turn = frame.odometry
+        if forward or left or turn:
+            forward *= SLIP
+            left *= SLIP
+            turn *= SLIP
+            c = math.cos(turn)
+            s = math.sin(turn)
+            x = self.ball_x - forward
+            y = self.ball_y - left
+            self.ball_x = c * x + s * y
+            self.ball_y = -s * x + c * y
+            px, py = self.post_x, self.post_y
+            for i in (0, 1):
+                x = px[i] - forward
+                y = py[i] - left
+                px[i] = c * x + s * y
+                py[i] = -s * x + c * y
+            for track in self.obstacles.values():
+                x = track[0] - forward
+                y = track[1] - left
+                track[0] = c * x + s * y
+                track[1] = -s * x + c * y
+            self.heading = _wrap(self.heading + turn)
+        if not frame.sightings:
+            return
+        now = frame.time
+        for seen in frame.sightings:
+            kind = seen.kind
+            if kind == "ball":
+                bx = seen.distance * math.cos(seen.bearing)
+                by = seen.distance * math.sin(seen.bearing)
+                if self.ball_seen is None or now - self.ball_seen > HEAD_LOST:
+                    self.ball_x, self.ball_y = bx, by
+                else:
+                    self.ball_x += BALL_GAIN * (bx - self.ball_x)
+                    self.ball_y += BALL_GAIN * (by - self.ball_y)
+                self.ball_seen = now
+            elif kind == "post" and seen.ident.startswith(self.opponent):
+                i = 1 if seen.ident.endswith("1") else 0
+                x = seen.distance * math.cos(seen.bearing)
+                y = seen.distance * math.sin(seen.bearing)
+                last = self.post_seen[i]
+                if last is None or now - last > POST_MEMORY:
+                    self.post_x[i], self.post_y[i] = x, y
+                else:
+                    self.post_x[i] += POST_GAIN * (x - self.post_x[i])
+                    self.post_y[i] += POST_GAIN * (y - self.post_y[i])
+                self.post_seen[i] = now
+            elif kind == "robot":
+                self.obstacles[seen.ident] = [
+                    seen.distance * math.cos(seen.bearing),
+                    seen.distance * math.sin(seen.bearing),
+                    now,
+                ]
+
+    def replaced(self, heading: float) -> None:
+        """The robot was put somewhere else facing ``heading``: forget what was relative."""
+        self.heading = _wrap(heading)
+        self.ball_seen = None
+        self.post_seen = [None, None]
+        self.obstacles.clear()
+
+    def ball_distance(self) -> float:
+        return math.hypot(self.ball_x, self.ball_y)
+
+    def ball_bearing(self) -> float:
+        return math.atan2(self.ball_y, self.ball_x)
+
+    def ball_feet(self) -> tuple[float, float]:
+        """The ball relative to the point midway between the feet, in the robot's axes."""
+        return self.ball_x - self.feet_x, self.ball_y - self.feet_y
+
+    def ball_age(self, now: float) -> float:
+        """Seconds since the ball was last seen (infinite if never)."""
+        return math.inf if self.ball_seen is None else now - self.ball_seen
+
+    def obstacle(self, now: float) -> tuple[float, float] | None:
+        """``(distance, bearing)`` of the nearest robot seen in the last
+        :data:`OBSTACLE_MEMORY` s, or None."""
+        best: tuple[float, float] | None = None
+        for x, y, seen in self.obstacles.values():
+            if now - seen <= OBSTACLE_MEMORY:
+                d = math.hypot(x, y)
+                if best is None or d < best[0]:
+                    best = (d, math.atan2(y, x))
+        return best
+
+    def goal_bearing(self, now: float) -> float:
+        """Bearing (rad, from the heading) of the opponent goal's centre, or its direction."""
+        fresh = [t is not None and now - t < POST_MEMORY for t in self.post_seen]
+        px, py = self.post_x, self.post_y
+        if fresh[0] and fresh[1]:
+            return math.atan2(py[0] + py[1], px[0] + px[1])
+        if fresh[0] or fresh[1]:
+            i = 0 if fresh[0] else 1
+            half = _GOAL_HALF if i == 0 else -_GOAL_HALF  # towards the other post
+            h = self.heading
+            return math.atan2(py[i] + half * math.cos(h), px[i] + half * math.sin(h))
+        return _wrap(self.attack - self.heading)
+
+
+# --- the modules' states ------------------------------------------------------------------
+
+
+@dataclass
+class _GetUpMemory:
+    player: MotionPlayer
+    kind: FallSide | None = None
+
+
+@dataclass(frozen=True)
+class GetUpState:
+    """``busy`` while a get-up is under way; ``pose`` its joint targets this tick."""
+
+    busy: bool
+    kind: FallSide | None
+    pose: Mapping[str, float]
+
+
+@dataclass(frozen=True)
+class HeadState:
+    distance: float
+    bearing: float
+    age: float
+    time: float
+
+
+@dataclass
+class _SearchMemory:
+    direction: float = 0.0
+
+
+@dataclass
+class _ApproachMemory:
+    leg: Leg = "R"
+
+
+@dataclass(frozen=True)
+class ApproachState:
+    """The ball in the robot frame, the kicking foot, and the walk command towards the spot."""
+
+    x: float
+    y: float
+    leg: Leg
+    kickable: bool
+    forward: float
+    left: float
+    turn: float
+
+
+@dataclass
+class _KickMemory:
+    leg: Leg = "R"
+    active: bool = False
+    start: float | None = None
+
+
+@dataclass(frozen=True)
+class KickState:
+    """``phase``: idle, settle (the walk winds down), strike, done or abort (ball gone)."""
+
+    phase: str
+    leg: Leg
+    elapsed: float
+
+    @property
+    def busy(self) -> bool:
+        return self.phase in ("settle", "strike")
+
+
+@dataclass
+class _BodyMemory:
+    circling: bool = False
+    avoiding: bool = False
+    kick_leg: Leg = "R"
+
+
+@dataclass(frozen=True)
+class BodyState:
+    choice: str
+    leg: Leg
+
+
+def kick_spot_error(x: float, y: float, leg: Leg) -> tuple[float, float]:
+    """How far the ball at ``(x, y)`` (robot frame) is from ``leg``'s kick spot (ahead, left)."""
+    return x - KICK_X, y - (KICK_Y if leg == "L" else -KICK_Y)
+
+
+def kickable(x: float, y: float, leg: Leg, slack: float = 1.0) -> bool:
+    """Whether the ball at ``(x, y)`` is at ``leg``'s kick spot, within the tolerances
+    (widened by the factor ``slack``)."""
+    ex, ey = kick_spot_error(x, y, leg)
+    return -KICK_BEHIND * slack <= ex <= KICK_AHEAD * slack and abs(ey) <= KICK_SIDE * slack
+
+
+def head_targets(distance: float, bearing: float) -> dict[str, float]:
+    """Head angles that look at a ball: yaw at it, pitch so that one camera centres it."""
+    below = math.atan2(_CAMERA_HEIGHT, max(distance, 0.05))
+    tilt = _TOP_TILT if below < math.radians(25.0) else _BOTTOM_TILT
+    return {
+        "HeadYaw": _clip(bearing, -_YAW_LIMIT, _YAW_LIMIT),
+        "HeadPitch": _clip(below - tilt, _PITCH_LOW, _PITCH_HIGH),
+    }
+
+
+def scan_targets(time: float) -> dict[str, float]:
+    """A head sweep: yaw ±1.6 rad every 3 s; pitch between down (the bottom camera sees
+    0.05–0.4 m, the top one 0.4–2.4 m) and level (0.3 m to the horizon) every 6 s."""
+    return {
+        "HeadYaw": 1.6 * math.sin(2.0 * math.pi * time / 3.0),
+        "HeadPitch": 0.25 + 0.25 * math.cos(2.0 * math.pi * time / 6.0),
+    }
+
+
+def approach_command(x: float, y: float, leg: Leg, goal: float) -> tuple[float, float, float]:
+    """``(forward, left, turn)`` per step walking the robot to ``leg``'s kick spot.
+
+    Far (over 0.15 m from the spot): turn towards it (k = 0.8) and walk, slower when it is
+    off to the side and when it is near. Near: step onto it forwards and sideways, turning
+    slowly towards the goal (the side steps keep the ball on the spot meanwhile).
+    """
+    ex, ey = kick_spot_error(x, y, leg)
+    dist = math.hypot(ex, ey)
+    if dist > 0.15 or ex < -0.1:
+        aim = math.atan2(ey, ex)
+        turn = _clip(0.8 * aim, -MAX_TURN, MAX_TURN)
+        heading_ok = _clip(1.0 - abs(aim) / 0.9, 0.0, 1.0)
+        nearness = _clip(dist / 0.3, 0.35, 1.0)
+        return MAX_FORWARD * heading_ok * nearness, 0.0, turn
+    forward = _clip(0.6 * ex, -0.015, 0.04) * _clip(1.0 - abs(ey) / 0.1, 0.0, 1.0)
+    left = _clip(0.7 * ey, -MAX_LEFT, MAX_LEFT)
+    turn = _clip(0.4 * goal, -0.1, 0.1)
+    return forward, left, turn
+
+
+def circle_command(distance: float, bearing: float, goal: float) -> tuple[float, float, float]:
+    """``(forward, left, turn)`` per step walking round the ball towards the goal's side."""
+    left = -math.copysign(MAX_LEFT, goal)
+    forward = _clip(0.4 * (distance - CIRCLE_RADIUS), -0.02, 0.02)
+    turn = _clip(0.8 * bearing - left / max(distance, 0.15), -MAX_TURN, MAX_TURN)
+    return forward, left, turn
+
+
+def avoid_command(obstacle: tuple[float, float]) -> tuple[float, float, float]:
+    """``(forward, left, turn)`` per step stepping back and aside from a robot in front."""
+    distance, bearing = obstacle
+    left = -math.copysign(MAX_LEFT, bearing)
+    forward = -0.02 if distance < AVOID_DISTANCE - 0.05 else 0.0
+    return forward, left, 0.0
+
+
+def blocked(obstacle: tuple[float, float] | None, distance: float = AVOID_DISTANCE) -> bool:
+    """Whether a robot stands within ``distance`` in front or beside."""
+    return obstacle is not None and obstacle[0] < distance and abs(obstacle[1]) < AVOID_BEARING
+
+
+# --- the robot ----------------------------------------------------------------------------
+
+
+class SimpleRobot:
+    """One robot of the simple team: ``act(frame)`` once per 10 ms sensor frame.
+
+    ``attack_direction`` is the field-frame direction of the opponent goal (0: towards +x).
+    ``opponent_posts`` is the ident prefix of the opponent goal's posts in the sightings (the
+    simulator names posts after the team defending them, its 2010 goal colours); by default
+    ``"B"`` when attacking +x, else ``"A"``.
+
+    The field heading is known when the referee has just placed the robot: facing the attack
+    direction at the start and on entering SET, facing :data:`RETURN_HEADING` when a penalty
+    ends; both placements also clear the ball and obstacle estimates. ``trace=True`` makes
+    the engine keep each tick's execution tree (``engine.record()``).
+    """
+
+    def __init__(
+        self,
+        team_number: int,
+        player: int,
+        attack_direction: float = 0.0,
+        *,
+        opponent_posts: str | None = None,
+        trace: bool = False,
+    ) -> None:
+        self.team_number = team_number
+        self.player = player
+        self.attack_direction = float(attack_direction)
+        if opponent_posts is None:
+            opponent_posts = "B" if math.cos(self.attack_direction) >= 0.0 else "A"
+        self.receiver = GameStateReceiver(team_number)
+        self.world = WorldModel(self.attack_direction, opponent_posts)
+        self.fall_detector = FallDetector()
+        self.walk = Walk()
+        self.hierarchy = build_hierarchy(self.walk)
+        self.engine = Engine(self.hierarchy, mode="polling", trace=trace)
+        self.sensors: dict[str, Any] = dict.fromkeys(SENSORS)
+        self.last_command: dict[str, Any] = {}
+        self._was_set = False
+        self._was_penalised = False
+
+    def act(self, frame: SensorFrame) -> JointCommand:
+        """One tick: update the receiver and the world model, tick the engine, merge."""
+        now = frame.time
+        receiver = self.receiver
+        for packet in frame.game_packets:
+            receiver.feed(packet, now)
+        world = self.world
+        state = receiver.state
+        penalised = receiver.penalised(self.player)
+        is_set = state is GameState.SET
+        if is_set and not self._was_set:  # the referee puts robots on their kick-off spots
+            world.replaced(self.attack_direction)
+        elif self._was_penalised and not penalised:  # back in from the touch line
+            world.replaced(RETURN_HEADING)
+        self._was_set = is_set
+        self._was_penalised = penalised
+        world.update(frame)
+        sensors = self.sensors
+        sensors["time"] = now
+        sensors["game_state"] = GameState.INITIAL if state is None else state
+        sensors["penalised"] = penalised
+        sensors["fallen"] = self.fall_detector(frame.imu)
+        sensors["ball_distance"] = world.ball_distance()
+        sensors["ball_bearing"] = world.ball_bearing()
+        sensors["ball_age"] = world.ball_age(now)
+        sensors["ball_feet"] = world.ball_feet()
+        sensors["goal_bearing"] = world.goal_bearing(now)
+        sensors["obstacle"] = world.obstacle(now)
+        command = self.engine.tick(sensors)
+        self.last_command = command
+        targets: dict[str, float] = {}
+        for part in command.values():
+            targets.update(part)
+        return JointCommand(targets)
+
+    @property
+    def mode(self) -> str | None:
+        """What the root chose last tick: ``"getup"``, ``"stand"`` or ``"play"``."""
+        root = self.engine.root
+        return None if root.state is None else str(root.state)
+
+    def path(self) -> list[str]:
+        """The active instances' paths (which behaviour is running), depth first."""
+        return [inst.path for inst in self.engine.instances if inst.active]
+
+
+class SimpleTeam:
+    """Three :class:`SimpleRobot` players of one team."""
+
+    def __init__(self, team_number: int, attack_direction: float) -> None:
+        self.team_number = team_number
+        self.attack_direction = float(attack_direction)
+
+    def robot(self, player: int) -> SimpleRobot:
+        """A fresh controller for ``player`` (1–3)."""
+        if not 1 <= player <= 3:
+            raise ValueError(f"player must be 1, 2 or 3, got {player!r}")
+        return SimpleRobot(self.team_number, player, self.attack_direction)
+
+
+def simple_team(team_number: int, attack_direction: float, player: int) -> SimpleRobot:
+    """A team factory (team number, attack direction, player) → controller, for matches."""
+    return SimpleTeam(team_number, attack_direction).robot(player)
+
+
+# --- the hierarchy ------------------------------------------------------------------------
+
+
+def build_hierarchy(walk: Walk) -> Hierarchy:
+    """The simple team's task-hierarchy; the leg leaves drive ``walk`` (one tick per tick)."""
+
+    def walking(command: Callable[[Any], tuple[float, float, float]]) -> Callable[[Any], Any]:
+        def legs(state: Any) -> dict[str, float]:
+            forward, left, turn = command(state)
+            return walk.tick(TICK, forward, left, turn)
+
+        legs.__name__ = f"walk_{getattr(command, '__name__', 'f')}"
+        return legs
+
+    def still(_: Any) -> dict[str, float]:
+        return walk.tick(TICK)
+
+    legs_still = Primitive("legs", still, name="legs=stand")
+    arms = Primitive("arms", ARMS, name="arms=down")
+
+    # Head: track the ball while it was seen lately, else sweep.
+    track = Primitive("head", lambda s: head_targets(s.distance, s.bearing), name="track")
+    scan = Primitive("head", lambda s: scan_targets(s.time), name="scan")
+    head = Module(
+        "Head",
+        inputs=("ball_distance", "ball_bearing", "ball_age", "time"),
+        observe=HeadState,
+        actions=(track, scan),
+        policy=lambda s: track if s.age < HEAD_LOST else scan,
+        doc="look at the ball, or sweep for it",
+    )
+
+    # GetUp: latches on a detected fall; plays the matching trajectory to its end.
+    def getup_observe(m: _GetUpMemory, fallen: FallSide | None, now: float) -> GetUpState:
+        player = m.player
+        if m.kind is not None and player.done(now):
+            if fallen is None:
+                m.kind = None
+                player.stop()
+            else:  # still down after a whole get-up: again, from the start
+                m.kind = fallen
+                player.start(getup_trajectory(fallen), now)
+        elif m.kind is None and fallen is not None:
+            m.kind = fallen
+            player.start(getup_trajectory(fallen), now)
+        if m.kind is None:
+            return GetUpState(False, None, _STAND_POSE)
+        return GetUpState(True, m.kind, player.targets(now))
+
+    def getup_start(inst: Instance) -> None:
+        walk.reset()  # the gait's phase means nothing after a fall
+
+    getup = Module(
+        "GetUp",
+        inputs=("fallen", "time"),
+        memory=lambda: _GetUpMemory(MotionPlayer()),
+        observe=getup_observe,
+        partition=lambda s: s.busy,
+        actions=(
+            Concurrent(
+                Primitive("head", lambda s: _pick(s.pose, _HEAD_JOINTS), name="head=getup"),
+                Primitive("arms", lambda s: _pick(s.pose, _ARM_JOINTS), name="arms=getup"),
+                Primitive("legs", lambda s: _pick(s.pose, LEG_JOINTS), name="legs=getup"),
+                name="getup",
+            ),
+        ),
+        exits=(Exit(lambda s: not s.busy),),
+        on_start=getup_start,
+        doc="play the get-up keyframes matching the fall, to their end",
+    )
+
+    # Stand: the walk winds down to the stand pose; the head looks around only in SET.
+    look = Concurrent(Invoke(head), legs_still, arms, name="stand+look")
+    hold = Concurrent(Primitive("head", HEAD_CENTRE, name="head=centre"), legs_still, arms)
+    stand = Module(
+        "Stand",
+        inputs=("game_state", "penalised"),
+        actions=(look, hold),
+        policy=lambda s: look if s[0] is GameState.SET and not s[1] else hold,
+        doc="stand still; in SET the head may look for the ball",
+    )
+
+    # Body's children.
+    def search_observe(m: _SearchMemory, bearing: float) -> float:
+        if m.direction == 0.0:  # turn the way the ball went, and keep turning that way
+            m.direction = 1.0 if bearing >= 0.0 else -1.0
+        return m.direction
+
+    def search_start(inst: Instance) -> None:
+        inst.memory.direction = 0.0
+
+    search = Module(
+        "Search",
+        inputs=("ball_bearing",),
+        memory=_SearchMemory,
+        observe=search_observe,
+        actions=(Primitive("legs", walking(lambda d: (0.0, 0.0, d * SEARCH_TURN)), name="turn"),),
+        on_start=search_start,
+        doc="turn in place towards where the ball was last",
+    )
+
+    def approach_observe(
+        m: _ApproachMemory, ball: tuple[float, float], age: float, goal: float
+    ) -> ApproachState:
+        x, y = ball
+        if y > LEG_SWITCH:
+            m.leg = "L"
+        elif y < -LEG_SWITCH:
+            m.leg = "R"
+        forward, left, turn = approach_command(x, y, m.leg, goal)
+        ok = age < 0.5 and kickable(x, y, m.leg)
+        return ApproachState(x, y, m.leg, ok, forward, left, turn)
+
+    approach = Module(
+        "Approach",
+        inputs=("ball_feet", "ball_age", "goal_bearing"),
+        memory=_ApproachMemory,
+        observe=approach_observe,
+        partition=lambda s: (s.kickable, s.leg),
+        actions=(Primitive("legs", walking(lambda s: (s.forward, s.left, s.turn)), name="walk"),),
+        doc="walk to the kick spot of the nearer foot",
+    )
+
+    circle = Module(
+        "Circle",
+        inputs=("ball_distance", "ball_bearing", "goal_bearing"),
+        actions=(Primitive("legs", walking(lambda s: circle_command(*s)), name="walk_round"),),
+        doc="walk round the ball, facing it, until the goal is ahead",
+    )
+
+    kick_frames = {"L": KICK_LEFT, "R": KICK_RIGHT}
+    kick_time = duration(KICK_RIGHT)
+
+    def kick_observe(
+        m: _KickMemory, now: float, ball: tuple[float, float], age: float
+    ) -> KickState:
+        if not m.active:
+            return KickState("idle", m.leg, 0.0)
+        if m.start is None:
+            if not walk.standing:
+                return KickState("settle", m.leg, 0.0)
+            if age > 0.5 or not kickable(ball[0], ball[1], m.leg, KICK_SLACK):
+                return KickState("abort", m.leg, 0.0)
+            m.start = now
+        elapsed = now - m.start
+        return KickState("strike" if elapsed < kick_time else "done", m.leg, elapsed)
+
+    def kick_start(inst: Instance) -> None:
+        memory: _KickMemory = inst.memory
+        assert inst.call is not None
+        memory.leg = inst.call.params["leg"]
+        memory.active = True
+        memory.start = None
+
+    def kick_stop(inst: Instance) -> None:
+        memory: _KickMemory = inst.memory
+        memory.active = False
+        memory.start = None
+
+    def strike(s: KickState) -> dict[str, float]:
+        return interpolate(kick_frames[s.leg], s.elapsed)
+
+    settle = Primitive("legs", still, name="settle")
+    swing = Primitive("legs", strike, name="strike")
+    kick = Module(
+        "Kick",
+        inputs=("time", "ball_feet", "ball_age"),
+        memory=_KickMemory,
+        observe=kick_observe,
+        partition=lambda s: s.busy,
+        actions=(settle, swing),
+        policy=lambda s: swing if s.phase == "strike" else settle,
+        exits=(Exit(lambda s: s.phase in ("done", "abort", "idle")),),
+        on_start=kick_start,
+        on_interrupt=kick_stop,
+        doc="wind the walk down to a stand, then play the kick with the chosen foot",
+    )
+
+    avoid = Module(
+        "Avoid",
+        inputs=("obstacle",),
+        actions=(Primitive("legs", walking(avoid_command), name="step_aside"),),
+        doc="step back and aside from a robot close in front",
+    )
+
+    moves = {
+        "search": Invoke(search),
+        "avoid": Invoke(avoid),
+        "approach": Invoke(approach),
+        "circle": Invoke(circle),
+    }
+    kicks = {leg: Invoke(kick, leg=leg, name=f"Kick({leg})") for leg in ("L", "R")}
+
+    def body_observe(
+        m: _BodyMemory,
+        age: float,
+        distance: float,
+        goal: float,
+        obstacle: tuple[float, float] | None,
+        spot: tuple[bool, Leg],
+        kicking: bool,
+    ) -> BodyState:
+        at_spot, leg = spot
+        if kicking:  # a kick under way goes on, with its foot
+            return BodyState("kick", m.kick_leg)
+        m.avoiding = blocked(obstacle, AVOID_CLEAR if m.avoiding else AVOID_DISTANCE)
+        if m.avoiding:
+            return BodyState("avoid", leg)
+        if age > BALL_LOST:
+            m.circling = False
+            return BodyState("search", leg)
+        if m.circling:
+            m.circling = distance < CIRCLE_NEAR + 0.25 and abs(goal) > CIRCLE_STOP
+        else:
+            m.circling = distance < CIRCLE_NEAR and abs(goal) > CIRCLE_START
+        if m.circling:
+            return BodyState("circle", leg)
+        if at_spot:
+            m.kick_leg = leg
+            return BodyState("kick", leg)
+        return BodyState("approach", leg)
+
+    def body_policy(s: BodyState) -> Invoke:
+        return kicks[s.leg] if s.choice == "kick" else moves[s.choice]
+
+    body = Module(
+        "Body",
+        inputs=("ball_age", "ball_distance", "goal_bearing", "obstacle", "Approach", "Kick"),
+        memory=_BodyMemory,
+        observe=body_observe,
+        actions=(*moves.values(), *kicks.values()),
+        policy=body_policy,
+        doc="search, avoid, approach, circle or kick",
+    )
+
+    play = Module(
+        "Play",
+        actions=(Concurrent(Invoke(head), Invoke(body), arms, name="head+body"),),
+        doc="the head and the body at once",
+    )
+
+    modes = {"getup": Invoke(getup), "stand": Invoke(stand), "play": Invoke(play)}
+
+    def robot_observe(game_state: GameState, penalised: bool, getting_up: bool) -> str:
+        if getting_up:
+            return "getup"
+        if penalised or game_state is not GameState.PLAYING:
+            return "stand"
+        return "play"
+
+    robot = Module(
+        "Robot",
+        inputs=("game_state", "penalised", "GetUp"),
+        observe=robot_observe,
+        actions=tuple(modes.values()),
+        policy=modes,
+        doc="get up, stand, or play",
+    )
+    return Hierarchy(robot, sensors=SENSORS)
+
+
+def _pick(pose: Mapping[str, float], names: tuple[str, ...]) -> dict[str, float]:
+    return {n: pose[n] for n in names}
