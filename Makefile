@@ -19,6 +19,8 @@ run: $(STAMP)
 	$(BIN)/taskhier fourroom --start 0 5 --teleport 2 7 3 --every 2
 	@echo "== hierarchical: the same teleport leaves the running children locked in =="
 	$(BIN)/taskhier fourroom --start 0 5 --teleport 2 7 3 --mode hierarchical --max-steps 40 --every 20
+	@echo "== a short simulated SPL 2010 match, simple team against simple team =="
+	$(BIN)/taskhier soccer --half-seconds 30 --seed 1 --picture match.png
 
 lint: $(STAMP)
 	$(BIN)/ruff check src tests benchmarks
