@@ -2,6 +2,8 @@
 
 Build `Module`s with `Primitive`, `Invoke`, `Sequential` (⊕) and `Concurrent` (⊗) actions,
 validate them as a `Hierarchy`, and run them with an `Engine` in polling or hierarchical mode.
+Give a module a `LearnedPolicy` and train it with a `HierarchicalLearner` (MAXQ-Q, SMDP-Q) or
+a `FlatQLearner` on a `Problem`; `evaluate` runs the learned values in an engine.
 """
 
 from taskhier.core import (
@@ -32,6 +34,13 @@ from taskhier.execution import (
     WallClock,
     read_trace,
 )
+from taskhier.learning import (
+    FlatQLearner,
+    HierarchicalLearner,
+    LearnedPolicy,
+    Problem,
+    evaluate,
+)
 
 __version__ = "0.1.0"
 
@@ -43,16 +52,20 @@ __all__ = [
     "Engine",
     "ExecutionError",
     "Exit",
+    "FlatQLearner",
+    "HierarchicalLearner",
     "Hierarchy",
     "HierarchyError",
     "Instance",
     "Invoke",
+    "LearnedPolicy",
     "ManualClock",
     "Mode",
     "Module",
     "NodeRecord",
     "Null",
     "Primitive",
+    "Problem",
     "Scheme",
     "Sequential",
     "StepClock",
@@ -60,5 +73,6 @@ __all__ = [
     "TraceWriter",
     "WallClock",
     "__version__",
+    "evaluate",
     "read_trace",
 ]
