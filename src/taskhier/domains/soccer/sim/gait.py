@@ -45,6 +45,7 @@ from taskhier.domains.soccer.sim.body import (
     THIGH,
     TIBIA,
 )
+from taskhier.domains.soccer.sim.joints import JOINTS
 
 Leg = Literal["L", "R"]
 
@@ -58,19 +59,8 @@ MAX_FORWARD: Final = 0.06
 MAX_LEFT: Final = 0.02
 MAX_TURN: Final = 0.35
 
-LEG_JOINTS: Final = (
-    "LHipYawPitch",
-    "LHipRoll",
-    "LHipPitch",
-    "LKneePitch",
-    "LAnklePitch",
-    "LAnkleRoll",
-    "RHipRoll",
-    "RHipPitch",
-    "RKneePitch",
-    "RAnklePitch",
-    "RAnkleRoll",
-)
+#: The eleven leg joints, in `JOINTS` order (the shared hip yaw-pitch first).
+LEG_JOINTS: Final = JOINTS[JOINTS.index("LHipYawPitch") : JOINTS.index("RAnkleRoll") + 1]
 
 _REACH: Final = THIGH + TIBIA
 
