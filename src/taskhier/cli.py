@@ -22,10 +22,10 @@ from taskhier.domains.fourroom.run import run_episode
 from taskhier.domains.learning_domains import DOMAINS
 from taskhier.domains.soccer.gamecontroller.controller import MatchRules
 from taskhier.domains.soccer.gamecontroller.protocol import GameState
-from taskhier.domains.soccer.match import TeamFactory, play_match, standing_team
+from taskhier.domains.soccer.match import TEAMS, play_match
+from taskhier.domains.soccer.runtime.processes import play_match_processes
 from taskhier.domains.soccer.sim.render import render
 from taskhier.domains.soccer.sim.world import World
-from taskhier.domains.soccer.teams.simple import simple_team
 from taskhier.domains.taxi.hierarchy import build_taxi
 from taskhier.execution.trace import TickRecord, TraceWriter, read_trace
 from taskhier.learning import checkpoint
@@ -42,8 +42,6 @@ from taskhier.viz.dot import hierarchy_to_dot
 from taskhier.viz.plots import plot_curves
 from taskhier.viz.terminal import print_tick
 
-#: Teams that `taskhier soccer` can field.
-TEAMS: dict[str, TeamFactory] = {"stand": standing_team, "simple": simple_team}
 #: Hierarchies that `taskhier graph NAME` can draw.
 GRAPHS: dict[str, Callable[[], Hierarchy]] = {"fourroom": build_house, "taxi": build_taxi}
 
@@ -198,6 +196,14 @@ def _add_soccer_command(commands: Any) -> None:
     )
     soccer.add_argument(
         "--team-b", choices=sorted(TEAMS), default="simple", help="team B (default: simple)"
+    )
+    soccer.add_argument(
+        "--processes",
+        action="store_true",
+        help="run each robot's controller in its own process (pyzmq, lockstep)",
+    )
+    soccer.add_argument(
+        "--realtime", action="store_true", help="with --processes: pace the match to wall time"
     )
     soccer.add_argument(
         "--record",
@@ -507,7 +513,11 @@ def _run_learn(args: argparse.Namespace) -> int:
 def _run_soccer(args: argparse.Namespace) -> int:
     if args.half_seconds <= 0:
         raise ValueError(f"--half-seconds must be positive, got {args.half_seconds}")
+    if args.realtime and not args.processes:
+        raise ValueError("--realtime needs --processes")
     rules = MatchRules(halves=args.halves, half_seconds=args.half_seconds)
+    if args.processes:
+        return _run_soccer_processes(args, rules)
     console = Console(stderr=True)
     total = rules.halves * rules.half_seconds
     record = args.record.open("w", encoding="utf-8") if args.record else None
@@ -566,6 +576,54 @@ def _run_soccer(args: argparse.Namespace) -> int:
         "realtime_factor",
     ):
         table.add_row(key.replace("_", " "), str(data[key]))
+    Console().print(table)
+    return 0
+
+
+def _run_soccer_processes(args: argparse.Namespace, rules: MatchRules) -> int:
+    record = args.record.open("w", encoding="utf-8") if args.record else None
+    try:
+        outcome = play_match_processes(
+            args.team_a,
+            args.team_b,
+            rules=rules,
+            seed=args.seed,
+            record=record,
+            realtime=args.realtime,
+        )
+    finally:
+        if record is not None:
+            record.close()
+    data = outcome.match.to_json()
+    data.update(
+        seed=args.seed,
+        team_a=args.team_a,
+        team_b=args.team_b,
+        processes=True,
+        failures=[[f.robot, round(f.time, 2), f.reason] for f in outcome.failures],
+    )
+    if args.json:
+        print(json.dumps(data))
+        return 0
+    table = Table(
+        title=f"{args.team_a} (A) v {args.team_b} (B), one process per robot", show_header=False
+    )
+    score = outcome.match.score
+    table.add_row("score", f"A {score['A']} : {score['B']} B")
+    for key in (
+        "falls",
+        "getups",
+        "penalties",
+        "outs",
+        "simulated_seconds",
+        "wall_seconds",
+        "realtime_factor",
+    ):
+        table.add_row(key.replace("_", " "), str(data[key]))
+    table.add_row(
+        "failed robot processes",
+        ", ".join(f"{r} ({why} at {t} s)" for r, t, why in data["failures"]) or "none",
+    )
     Console().print(table)
     return 0
 

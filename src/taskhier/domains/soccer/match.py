@@ -15,6 +15,7 @@ from taskhier.domains.soccer.gamecontroller.controller import MatchRules
 from taskhier.domains.soccer.gamecontroller.protocol import GameState
 from taskhier.domains.soccer.sim.interface import TICK, Controller, JointCommand, SensorFrame
 from taskhier.domains.soccer.sim.world import World
+from taskhier.domains.soccer.teams.simple import simple_team
 
 #: A team: (team number, attack direction in radians, player number) → controller.
 TeamFactory = Callable[[int, float, int], Controller]
@@ -55,6 +56,9 @@ class MatchResult:
         }
 
 
+Decide = Callable[[World, Mapping[str, SensorFrame]], dict[str, JointCommand]]
+
+
 def play_match(
     team_a: TeamFactory,
     team_b: TeamFactory,
@@ -74,6 +78,21 @@ def play_match(
     for robot in world.robots.values():
         factory, attack = (team_a, 0.0) if robot.team == "A" else (team_b, math.pi)
         controllers[robot.name] = factory(robot.team_number, attack, robot.player)
+
+    def decide(_: World, frames: Mapping[str, SensorFrame]) -> dict[str, JointCommand]:
+        return {name: controllers[name].act(frame) for name, frame in frames.items()}
+
+    return run_match(world, decide, record=record, on_tick=on_tick)
+
+
+def run_match(
+    world: World,
+    decide: Decide,
+    *,
+    record: IO[str] | None = None,
+    on_tick: Callable[[World], None] | None = None,
+) -> MatchResult:
+    """The match loop shared by the runtimes: frames out, commands in, the world steps."""
     started = time.perf_counter()
     world.start()
     frames: Mapping[str, SensorFrame] = world.step({})
@@ -81,8 +100,7 @@ def play_match(
     logged = 0
     ticks = 0
     while world.gc.state is not GameState.FINISHED:
-        commands = {name: controllers[name].act(frame) for name, frame in frames.items()}
-        frames = world.step(commands)
+        frames = world.step(decide(world, frames))
         ticks += 1
         if world.gc.state is GameState.INITIAL:
             half_time_since = world.time if half_time_since is None else half_time_since
@@ -127,3 +145,7 @@ def standing_team(team_number: int, attack: float, player: int) -> Controller:
 class _Stand:
     def act(self, frame: SensorFrame) -> JointCommand:
         return JointCommand()
+
+
+#: Teams by name, for the command line and for robot processes.
+TEAMS: dict[str, TeamFactory] = {"stand": standing_team, "simple": simple_team}

@@ -52,6 +52,7 @@ class SimRobot:
     joints: JointState
     vision: Vision
     penalised: bool = False
+    limp: bool = False
     pose: tuple[float, float, float] = (0.0, 0.0, 0.0)
     velocity: tuple[float, float] = (0.0, 0.0)
     feet: dict[str, tuple[float, float, float, float]] = field(default_factory=dict)
@@ -156,8 +157,10 @@ class World:
         odometry: dict[str, tuple[float, float, float]] = {}
         for name, robot in self.robots.items():
             command = commands.get(name)
-            if command is not None and command.targets and not robot.penalised:
+            if command is not None and command.targets and not (robot.penalised or robot.limp):
                 robot.joints.command(command.targets)
+            if robot.limp and robot.body.fallen is None:
+                robot.body.fall("front", "limp")
             odometry[name] = self._move(robot)
         self._collide_robots()
         event = self.ball.step(TICK, self._obstacles(), self.field)
@@ -355,6 +358,13 @@ class World:
                     WorldObject("robot", other.name, other.body.x, other.body.y, 0.0, ROBOT_HEIGHT)
                 )
         return things
+
+    def go_limp(self, name: str, why: str) -> None:
+        """The robot's controller is gone (a crashed or stalled process): like a real Nao
+        whose motors lose stiffness, it collapses and takes no more commands."""
+        robot = self.robots[name]
+        robot.limp = True
+        self.log.append((self.time, f"{name} went limp: {why}"))
 
     # ----------------------------------------------------------------- views
     def score(self) -> dict[str, int]:

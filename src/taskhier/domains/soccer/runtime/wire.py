@@ -1,0 +1,51 @@
+"""Sensor frames and joint commands as bytes, exactly (floats survive the round trip)."""
+
+from __future__ import annotations
+
+import json
+from typing import Any
+
+from taskhier.domains.soccer.sim.interface import JointCommand, SensorFrame
+from taskhier.domains.soccer.sim.vision import Sighting
+
+
+def frame_to_bytes(frame: SensorFrame) -> bytes:
+    data: dict[str, Any] = {
+        "time": frame.time,
+        "name": frame.name,
+        "team_number": frame.team_number,
+        "player": frame.player,
+        "joints": dict(frame.joints),
+        "foot_sensors": {k: list(v) for k, v in frame.foot_sensors.items()},
+        "imu": list(frame.imu),
+        "odometry": list(frame.odometry),
+        "sightings": [[s.kind, s.ident, s.distance, s.bearing] for s in frame.sightings],
+        "game_packets": [p.hex() for p in frame.game_packets],
+        "camera_frame": frame.camera_frame,
+    }
+    return json.dumps(data, separators=(",", ":")).encode()
+
+
+def frame_from_bytes(raw: bytes) -> SensorFrame:
+    data = json.loads(raw)
+    return SensorFrame(
+        time=data["time"],
+        name=data["name"],
+        team_number=data["team_number"],
+        player=data["player"],
+        joints=data["joints"],
+        foot_sensors={k: (v[0], v[1], v[2], v[3]) for k, v in data["foot_sensors"].items()},
+        imu=tuple(data["imu"]),
+        odometry=tuple(data["odometry"]),
+        sightings=tuple(Sighting(k, i, d, b) for k, i, d, b in data["sightings"]),
+        game_packets=tuple(bytes.fromhex(p) for p in data["game_packets"]),
+        camera_frame=data["camera_frame"],
+    )
+
+
+def command_to_bytes(command: JointCommand) -> bytes:
+    return json.dumps(dict(command.targets), separators=(",", ":")).encode()
+
+
+def command_from_bytes(raw: bytes) -> JointCommand:
+    return JointCommand({str(k): float(v) for k, v in json.loads(raw).items()})
