@@ -2,14 +2,18 @@
 
 Plays full matches (simple team against simple team, and standing teams as the floor of the
 world alone) and reports the real-time factor, the engine cost per robot per 10 ms tick of the
-simple team's controller, and what happened (score, falls, get-ups, penalties).
+simple team's controller, and what happened (score, falls, get-ups, penalties). With
+`--processes` it also plays simple v simple with one process per robot (lockstep, pyzmq) and
+checks that its match log equals the in-process one.
 
-Usage: python benchmarks/soccer_realtime.py [--half-seconds 600] [--seeds 1] [--json]
+Usage: python benchmarks/soccer_realtime.py [--half-seconds 600] [--seeds 1] [--processes]
+       [--json]
 """
 
 from __future__ import annotations
 
 import argparse
+import io
 import json
 import statistics
 import time
@@ -17,6 +21,7 @@ from typing import Any
 
 from taskhier.domains.soccer.gamecontroller.controller import MatchRules
 from taskhier.domains.soccer.match import play_match, standing_team
+from taskhier.domains.soccer.runtime.processes import play_match_processes
 from taskhier.domains.soccer.sim.interface import Controller, JointCommand, SensorFrame
 from taskhier.domains.soccer.teams.simple import simple_team
 
@@ -39,6 +44,7 @@ def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--half-seconds", type=float, default=600.0)
     parser.add_argument("--seeds", type=int, default=1)
+    parser.add_argument("--processes", action="store_true")
     parser.add_argument("--json", action="store_true")
     args = parser.parse_args(argv)
     rules = MatchRules(half_seconds=args.half_seconds)
@@ -63,6 +69,15 @@ def main(argv: list[str] | None = None) -> int:
                 "p99": 1e6 * ordered[int(0.99 * (len(ordered) - 1))],
             },
         }
+    if args.processes:
+        alone, apart = io.StringIO(), io.StringIO()
+        play_match(simple_team, simple_team, rules=rules, seed=0, record=alone)
+        outcome = play_match_processes("simple", "simple", rules=rules, seed=0, record=apart)
+        report["processes"] = {
+            "result": outcome.match.to_json(),
+            "failures": len(outcome.failures),
+            "log_identical_to_in_process": alone.getvalue() == apart.getvalue(),
+        }
     if args.json:
         print(json.dumps(report))
         return 0
@@ -78,6 +93,13 @@ def main(argv: list[str] | None = None) -> int:
                 f"penalties {r['penalties']}, outs {r['outs']}, "
                 f"{r['simulated_seconds']:.0f} s simulated in {r['wall_seconds']:.0f} s"
             )
+    if "processes" in report:
+        p = report["processes"]
+        print(
+            f"simple v simple, one process per robot: real-time factor "
+            f"{p['result']['realtime_factor']:.1f}×, log identical to in-process: "
+            f"{p['log_identical_to_in_process']}, failures {p['failures']}"
+        )
     return 0
 
 
