@@ -183,3 +183,23 @@ def test_soccer_plays_a_short_match(tmp_path: Path, capsys: pytest.CaptureFixtur
     assert data["score"] == {"A": 0, "B": 0} and data["realtime_factor"] > 1
     assert picture.read_bytes()[:4] == b"\x89PNG"
     assert '"FINISHED: final whistle"' in record.read_text()
+
+
+def test_soccer_with_one_process_per_robot(capsys: pytest.CaptureFixture[str]) -> None:
+    args = [
+        "soccer",
+        "--processes",
+        "--half-seconds",
+        "1",
+        "--ready-seconds",
+        "0.5",
+        "--set-seconds",
+        "0.2",
+        "--json",
+    ]
+    assert main(args) == 0
+    data = json.loads(capsys.readouterr().out)
+    assert data["processes"] is True and data["failures"] == []
+    assert data["simulated_seconds"] > 2.0
+    assert main(["soccer", "--half-seconds", "-1"]) == 2
+    assert "must be positive" in capsys.readouterr().err

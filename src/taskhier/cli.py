@@ -198,6 +198,18 @@ def _add_soccer_command(commands: Any) -> None:
         "--team-b", choices=sorted(TEAMS), default="simple", help="team B (default: simple)"
     )
     soccer.add_argument(
+        "--ready-seconds",
+        type=float,
+        default=45.0,
+        help="time the robots get to reach their kick-off places (default: 45)",
+    )
+    soccer.add_argument(
+        "--set-seconds",
+        type=float,
+        default=5.0,
+        help="time in SET before the kick-off whistle (default: 5)",
+    )
+    soccer.add_argument(
         "--processes",
         action="store_true",
         help="run each robot's controller in its own process (pyzmq, lockstep)",
@@ -515,7 +527,12 @@ def _run_soccer(args: argparse.Namespace) -> int:
         raise ValueError(f"--half-seconds must be positive, got {args.half_seconds}")
     if args.realtime and not args.processes:
         raise ValueError("--realtime needs --processes")
-    rules = MatchRules(halves=args.halves, half_seconds=args.half_seconds)
+    rules = MatchRules(
+        halves=args.halves,
+        half_seconds=args.half_seconds,
+        ready_seconds=args.ready_seconds,
+        set_seconds=args.set_seconds,
+    )
     if args.processes:
         return _run_soccer_processes(args, rules)
     console = Console(stderr=True)
