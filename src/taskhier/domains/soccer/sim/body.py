@@ -334,6 +334,17 @@ _GETUP_ARRAYS: Final = {"front": _frames_array(GETUP_FRONT), "back": _frames_arr
 # --- the body -----------------------------------------------------------------------------
 
 
+def _clip_slab(lo: float, hi: float, p: float, d: float, half: float) -> tuple[float, float]:
+    """Narrow the parameter interval [lo, hi] of the segment p + t·d to where |p + t·d| lies
+    within `half` (one axis of a segment–rectangle test); an empty interval has hi < lo."""
+    if abs(d) < 1e-12:
+        return (lo, hi) if abs(p) <= half else (lo, -1.0)
+    a1, a2 = (p - half) / d, (p + half) / d
+    if a1 > a2:
+        a1, a2 = a2, a1
+    return max(lo, a1), min(hi, a2)
+
+
 class RobotBody:
     """A Nao's body on the field at ``(x, y)`` with heading ``theta`` (world frame).
 
@@ -555,28 +566,8 @@ class RobotBody:
         du = cy_ * ex + sy_ * ey
         dv = -sy_ * ex + cy_ * ey
         # Is there a point of the segment [0, (du, dv)] within the (inflated) sole of the COP?
-        lo = 0.0
-        hi = 1.0
-        if abs(du) < 1e-12:
-            if abs(u) > _HALF_X:
-                hi = -1.0
-        else:
-            a1 = (u - _HALF_X) / du
-            a2 = (u + _HALF_X) / du
-            if a1 > a2:
-                a1, a2 = a2, a1
-            lo = a1 if a1 > lo else lo
-            hi = a2 if a2 < hi else hi
-        if abs(dv) < 1e-12:
-            if abs(v) > _HALF_Y:
-                hi = -1.0
-        else:
-            a1 = (v - _HALF_Y) / dv
-            a2 = (v + _HALF_Y) / dv
-            if a1 > a2:
-                a1, a2 = a2, a1
-            lo = a1 if a1 > lo else lo
-            hi = a2 if a2 < hi else hi
+        lo, hi = _clip_slab(0.0, 1.0, u, du, _HALF_X)
+        lo, hi = _clip_slab(lo, hi, v, dv, _HALF_Y)
         if lo <= hi:
             return None
         return "front" if u - 0.5 * du > 0.0 else "back"
