@@ -37,6 +37,9 @@ class Module:
     - `policy` (π): state → action, (state, invocation) → action, a mapping, or an
       `InstancePolicy` (e.g. learned values).
     - `exits` (E): exits that hold for every invocation; invocations add their goals.
+    - `period`: decide every `period` ticks and keep the choice in between (e.g. 3 at 100 Hz
+      for behaviour at about the 30 Hz camera rate); state and exits are still checked every
+      tick, and a finished action is replaced at once.
     """
 
     __slots__ = (
@@ -51,6 +54,7 @@ class Module:
         "on_interrupt",
         "on_start",
         "partition",
+        "period",
         "policy",
         "policy_takes_invocation",
     )
@@ -69,6 +73,7 @@ class Module:
         memory: Callable[[], Any] | None = None,
         on_start: Callable[..., None] | None = None,
         on_interrupt: Callable[..., None] | None = None,
+        period: int = 1,
         doc: str = "",
     ) -> None:
         if not isinstance(name, str) or not name or "/" in name:
@@ -91,6 +96,11 @@ class Module:
         self.memory = memory
         self.on_start = on_start
         self.on_interrupt = on_interrupt
+        if isinstance(period, bool) or not isinstance(period, int) or period < 1:
+            raise ValueError(
+                f"module {name}: period must be a whole number of ticks >= 1, got {period!r}"
+            )
+        self.period = period
         self.doc = doc
 
     def set_policy(self, policy: Policy | None) -> None:

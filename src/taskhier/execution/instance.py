@@ -52,6 +52,7 @@ class Instance:
         "call",
         "children",
         "decide",
+        "decided",
         "engine",
         "exit_found",
         "exiting",
@@ -65,6 +66,7 @@ class Instance:
         "parent",
         "partition",
         "path",
+        "period",
         "plans",
         "running",
         "sense",
@@ -103,6 +105,8 @@ class Instance:
         for action in (*module.actions, *(e.action for e in module.exits if e.action)):
             self._plan_for(action)
         self.decide = self._make_decide()
+        self.period = module.period
+        self.decided = _NEVER
         self.sense: Callable[[], None] = compile_sense(self)
         self.state: Any = None
         self.block: Any = None
@@ -277,7 +281,12 @@ class Instance:
         self.fresh = False
         found = self.exit_found
         plan = self.running
-        free = plan is None or engine.polling or plan.instant
+        if plan is None:
+            free = True
+        elif self.period > 1 and engine.tick_no - self.decided < self.period:
+            free = False
+        else:
+            free = engine.polling or plan.instant
         if found is not None and (free or found.action is None or plan.action is found.action):  # type: ignore[union-attr]
             if found.action is None:
                 self._finish()
@@ -288,6 +297,7 @@ class Instance:
             self.exiting = True
         elif free:
             chosen = self.decide()
+            self.decided = engine.tick_no
             if chosen is not plan:
                 self.exiting = False
         else:
@@ -321,6 +331,7 @@ class Instance:
             if attempts >= engine.max_redecisions:
                 break
             chosen = self.decide()
+            self.decided = engine.tick_no
             self.exiting = False
         raise ExecutionError(
             f"{self.path}: in state {self.state!r} the policy kept choosing actions that end "
@@ -402,7 +413,7 @@ class Instance:
         factory = self.module.memory
         self.memory = factory() if factory is not None else None
         self.state = self.block = None
-        self.sensed = _NEVER
+        self.sensed = self.decided = _NEVER
         self.exits = ()
         self.exit_found = None
         self.call = None
