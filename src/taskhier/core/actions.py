@@ -70,10 +70,12 @@ class Invoke(Action):
 
     `instance` names the child instance under its parent (default: the module's name); two
     invocations of one module need two names. The goal is added to the child's exits for the
-    duration of the invocation; params are passed to the child's policy.
+    duration of the invocation; params are passed to the child's policy. A `scope` (e.g. a
+    robot's name) prefixes every sensor the child's subtree reads and every effector it
+    commands with ``scope + "."``, so one definition can run for several robots at once.
     """
 
-    __slots__ = ("goal", "instance", "module", "params")
+    __slots__ = ("goal", "instance", "module", "params", "scope")
     kind = "unitary"
 
     def __init__(
@@ -83,6 +85,7 @@ class Invoke(Action):
         *,
         instance: str | None = None,
         name: str | None = None,
+        scope: str = "",
         **params: Any,
     ) -> None:
         from taskhier.core.module import Module
@@ -91,9 +94,12 @@ class Invoke(Action):
             raise TypeError(f"Invoke expects a Module or a module name, got {module!r}")
         if goal is not None and not isinstance(goal, Exit):
             raise TypeError(f"Invoke goal must be an Exit, got {goal!r}")
+        if not isinstance(scope, str) or "/" in scope:
+            raise TypeError(f"Invoke scope must be a string without '/', got {scope!r}")
         self.module = module
         self.goal = goal
         self.instance = instance or self.module_name
+        self.scope = scope
         self.params = params
         super().__init__(name or _invoke_name(self.instance, goal, params))
 
@@ -104,7 +110,7 @@ class Invoke(Action):
 
     def with_goal(self, goal: Exit) -> Invoke:
         """A copy of this invocation with another goal (used to distribute tuple exits)."""
-        return Invoke(self.module, goal, instance=self.instance, **self.params)
+        return Invoke(self.module, goal, instance=self.instance, scope=self.scope, **self.params)
 
 
 def _invoke_name(instance: str, goal: Exit | None, params: dict[str, Any]) -> str:

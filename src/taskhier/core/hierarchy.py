@@ -38,6 +38,7 @@ class Hierarchy:
         self._check_acyclic()
         for m in self.modules.values():
             self._check_module(m)
+            self.scopes(m)
         self._effectors: dict[str, frozenset[str]] = {}
         if not allow_shared_effectors:
             for m in self.modules.values():
@@ -53,8 +54,18 @@ class Hierarchy:
         found: dict[str, Module] = {}
         for inv in module.invocations():
             found[inv.instance] = self.resolve(inv)
-        for p in module.perception_inputs():
-            found[p.name] = p
+        return found | {p.name: p for p in module.perception_inputs()}
+
+    def scopes(self, module: Module) -> dict[str, str]:
+        """The scope each child instance of a module runs in ("" when unscoped)."""
+        found: dict[str, str] = {}
+        for inv in module.invocations():
+            known = found.setdefault(inv.instance, inv.scope)
+            if known != inv.scope:
+                raise HierarchyError(
+                    f"module {module.name!r} invokes child instance {inv.instance!r} in two "
+                    f"scopes, {known!r} and {inv.scope!r}: give the invocations two instance names"
+                )
         return found
 
     def effectors(self, module: Module) -> frozenset[str]:
@@ -71,6 +82,8 @@ class Hierarchy:
             return frozenset((action.effector,))
         if isinstance(action, Invoke):
             own = self.effectors(self.resolve(action))
+            if action.scope:
+                own = frozenset(f"{action.scope}.{e}" for e in own)
             goal = action.goal
             if goal is not None and goal.action is not None:
                 own |= self._action_effectors(goal.action)

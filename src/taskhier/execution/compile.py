@@ -27,14 +27,14 @@ def compile_sense(inst: Instance) -> Callable[[], None]:
     }
     body = ["tick = engine.tick_no", "inst.sensed = tick"]
     values = []
-    sensors = [s for s in inst.sources if isinstance(s, str)]
+    sensors = [inst.prefix + s for s in inst.sources if isinstance(s, str)]
     if sensors:
         body.append("sensors = engine.sensors")
     for index, source in enumerate(inst.sources):
         name = f"v{index}"
         values.append(name)
         if isinstance(source, str):
-            body.append(f"{name} = sensors[{source!r}]")
+            body.append(f"{name} = sensors[{inst.prefix + source!r}]")
         else:
             env[f"src{index}"] = source
             body.append(f"if src{index}.sensed != tick: src{index}.sense()")

@@ -68,6 +68,7 @@ class Instance:
         "path",
         "period",
         "plans",
+        "prefix",
         "running",
         "sense",
         "sensed",
@@ -83,14 +84,24 @@ class Instance:
         module: Module,
         name: str,
         parent: Instance | None,
+        prefix: str = "",
     ) -> None:
         self.engine = engine
         self.module = module
         self.name = name
         self.parent = parent
         self.path: str = name if parent is None else f"{parent.path}/{name}"
+        self.prefix = prefix
+        scopes = hierarchy.scopes(module)
         self.children: dict[str, Instance] = {
-            child_name: Instance(engine, hierarchy, child, child_name, self)
+            child_name: Instance(
+                engine,
+                hierarchy,
+                child,
+                child_name,
+                self,
+                f"{prefix}{scopes[child_name]}." if scopes.get(child_name) else prefix,
+            )
             for child_name, child in hierarchy.children(module).items()
         }
         self.sources: tuple[str | Instance, ...] = tuple(
@@ -126,7 +137,7 @@ class Instance:
         if plan is not None:
             return plan
         if isinstance(action, Primitive):
-            plan = PrimitivePlan(self, action, action.effector, action.value)
+            plan = PrimitivePlan(self, action, self.prefix + action.effector, action.value)
         elif isinstance(action, Null):
             plan = NullPlan(self, action)
         elif isinstance(action, Invoke):
