@@ -3,8 +3,16 @@ and effectors."""
 
 import pytest
 
-from taskhier import Concurrent, Engine, ExecutionError, Hierarchy, HierarchyError, Invoke
-from taskhier import Module, Primitive
+from taskhier import (
+    Concurrent,
+    Engine,
+    ExecutionError,
+    Hierarchy,
+    HierarchyError,
+    Invoke,
+    Module,
+    Primitive,
+)
 
 
 def robot() -> Module:
