@@ -70,7 +70,9 @@ class Invoke(Action):
 
     `instance` names the child instance under its parent (default: the module's name); two
     invocations of one module need two names. The goal is added to the child's exits for the
-    duration of the invocation; params are passed to the child's policy. A `scope` (e.g. a
+    duration of the invocation; params are passed to the child's policy, and its inputs
+    named ``@param`` read them (a callable param is evaluated every tick on this invoking
+    module's state: parameters set by state, like a walk's speed). A `scope` (e.g. a
     robot's name) prefixes every sensor the child's subtree reads and every effector it
     commands with ``scope + "."``, so one definition can run for several robots at once.
     """
@@ -115,8 +117,14 @@ class Invoke(Action):
 
 def _invoke_name(instance: str, goal: Exit | None, params: dict[str, Any]) -> str:
     bits = [] if goal is None else [_goal_text(goal)]
-    bits += [f"{k}={v!r}" for k, v in params.items()]
+    bits += [
+        f"{k}={getattr(v, '__name__', 'f') if callable(v) else repr(v)}" for k, v in params.items()
+    ]
     return f"{instance}({', '.join(bits)})" if bits else instance
+
+
+def _param_text(value: Any) -> str:
+    return str(getattr(value, "__name__", "f")) if callable(value) else repr(value)
 
 
 def _goal_text(goal: Exit) -> str:

@@ -9,6 +9,9 @@ from taskhier.core.actions import Action, Concurrent, Invoke, Null, Primitive, S
 from taskhier.core.errors import HierarchyError
 from taskhier.core.module import Module
 
+#: Inputs named ``@name`` read the argument ``name`` of the module's current invocation.
+ARGUMENT = "@"
+
 
 class Hierarchy:
     """The root module, the modules it reaches, and the sensors the environment provides.
@@ -161,7 +164,7 @@ class Hierarchy:
         for p in m.perception_inputs():
             instances.setdefault(p.name, p.name)
         for inp in m.inputs:
-            if isinstance(inp, Module):
+            if isinstance(inp, Module) or inp.startswith(ARGUMENT):
                 continue
             if inp not in instances and inp not in self.sensors:
                 raise HierarchyError(
@@ -195,6 +198,12 @@ class Hierarchy:
                     f"module {m.name!r} invokes {child.name!r}, which has no actions "
                     "(a perception module is read through inputs, not invoked)"
                 )
+            for inp in child.inputs:
+                if isinstance(inp, str) and inp.startswith(ARGUMENT) and inp[1:] not in inv.params:
+                    raise HierarchyError(
+                        f"module {m.name!r} invokes {child.name!r} as {inv.name} without the "
+                        f"argument {inp[1:]!r} that its input {inp!r} reads"
+                    )
 
     def _check_exit_arity(self, m: Module, a: Action) -> None:
         if isinstance(a, Concurrent) and a.exit is not None:

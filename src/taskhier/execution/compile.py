@@ -11,6 +11,7 @@ from collections.abc import Callable
 from typing import TYPE_CHECKING, Any
 
 from taskhier.core.errors import ExecutionError
+from taskhier.core.hierarchy import ARGUMENT
 
 if TYPE_CHECKING:
     from taskhier.execution.instance import Instance
@@ -24,16 +25,21 @@ def compile_sense(inst: Instance) -> Callable[[], None]:
         "observe": inst.observe,
         "partition": inst.partition,
         "missing": _missing_sensor,
+        "argument": _argument,
     }
     body = ["tick = engine.tick_no", "inst.sensed = tick"]
     values = []
-    sensors = [inst.prefix + s for s in inst.sources if isinstance(s, str)]
+    sensors = [
+        inst.prefix + s for s in inst.sources if isinstance(s, str) and not s.startswith(ARGUMENT)
+    ]
     if sensors:
         body.append("sensors = engine.sensors")
     for index, source in enumerate(inst.sources):
         name = f"v{index}"
         values.append(name)
-        if isinstance(source, str):
+        if isinstance(source, str) and source.startswith(ARGUMENT):
+            body.append(f"{name} = argument(inst, {source[1:]!r})")
+        elif isinstance(source, str):
             body.append(f"{name} = sensors[{inst.prefix + source!r}]")
         else:
             env[f"src{index}"] = source
@@ -72,6 +78,25 @@ def compile_sense(inst: Instance) -> Callable[[], None]:
     exec(compile(source, f"<taskhier sense {inst.path}>", "exec"), env)
     function: Callable[[], None] = env["sense"]
     return function
+
+
+def _argument(inst: Instance, name: str) -> Any:
+    """An argument of the instance's invocation; a callable one is evaluated on the invoking
+    instance's state of this tick (so walk parameters can follow the caller's state)."""
+    call = inst.call
+    if call is None or name not in call.params:
+        raise ExecutionError(
+            f"{inst.path}: input '@{name}' reads an invocation argument, but the instance is "
+            f"{'not invoked' if call is None else f'invoked as {call.name} without it'}"
+        )
+    value = call.params[name]
+    if callable(value):
+        parent = inst.parent
+        if parent is not None:
+            if parent.sensed != inst.engine.tick_no:
+                parent.sense()
+            return value(parent.state)
+    return value
 
 
 def _missing_sensor(inst: Instance, names: tuple[str, ...], error: KeyError) -> None:
