@@ -18,6 +18,7 @@ from taskhier.domains.soccer.sim.gait import (
     Stand,
     Walk,
     leg_ik,
+    leg_targets,
     planar_ik,
     stand_pose,
 )
@@ -182,3 +183,12 @@ def test_walk_is_deterministic() -> None:
     a = run_walk(Walk(), 3.0, 0.04, 0.01, 0.2)
     b = run_walk(Walk(), 3.0, 0.04, 0.01, 0.2)
     assert a == b
+
+
+def test_the_walks_feet_through_per_leg_targets_give_the_same_joints_as_its_tick() -> None:
+    by_tick, by_feet = Walk(), Walk()
+    for _ in range(120):
+        joints = by_tick.tick(0.01, 0.05, 0.01, 0.2)
+        lx, ly, lh, rx, ry, rh, hyp = by_feet.feet(0.01, 0.05, 0.01, 0.2)
+        legs = leg_targets("L", lx, ly, lh, hyp) | leg_targets("R", rx, ry, rh, hyp)
+        assert legs == joints

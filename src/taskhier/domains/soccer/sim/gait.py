@@ -48,6 +48,8 @@ from taskhier.domains.soccer.sim.body import (
 from taskhier.domains.soccer.sim.joints import JOINTS
 
 Leg = Literal["L", "R"]
+#: Where the walk puts the feet in one tick: (lx, ly, lh, rx, ry, rh, hyp), see `Walk.feet`.
+FeetTargets = tuple[float, float, float, float, float, float, float]
 
 #: Hip-to-sole height of the stand and the walk (knees bent about 45°).
 STAND_HEIGHT: Final = 0.185 + ANKLE_HEIGHT
@@ -124,6 +126,23 @@ def _leg_angles(
     roll = math.atan2(lat, hz)
     hip, knee, ankle = planar_ik(f, math.hypot(lat, hz))
     return roll, hip, knee, ankle
+
+
+def leg_targets(leg: Leg, dx: float, dy: float, height: float, hyp: float) -> dict[str, float]:
+    """One leg's joint targets for its ankle at ``(dx, dy)`` from its hip point and ``height``
+    below it, with the shared hip yaw-pitch at ``hyp``; the left leg also commands that motor
+    (``LHipYawPitch``, which turns the left foot by −hyp and the right by +hyp)."""
+    roll, hip, knee, ankle = _leg_angles(dx, dy, height, -hyp if leg == "L" else hyp)
+    targets = {
+        f"{leg}HipRoll": roll,
+        f"{leg}HipPitch": hip,
+        f"{leg}KneePitch": knee,
+        f"{leg}AnklePitch": ankle,
+        f"{leg}AnkleRoll": -roll,
+    }
+    if leg == "L":
+        targets["LHipYawPitch"] = hyp
+    return targets
 
 
 def _legs(
@@ -278,6 +297,20 @@ class Walk:
         coronal_cop: float | None = None,
     ) -> dict[str, float]:
         """Advance by ``dt`` and return the leg joint targets for this tick."""
+        return _legs(*self.feet(dt, forward, left, turn, coronal_cop=coronal_cop))
+
+    def feet(
+        self,
+        dt: float,
+        forward: float = 0.0,
+        left: float = 0.0,
+        turn: float = 0.0,
+        *,
+        coronal_cop: float | None = None,
+    ) -> FeetTargets:
+        """Advance by ``dt`` and return where the feet go this tick, before inverse kinematics:
+        ``(lx, ly, lh, rx, ry, rh, hyp)``, each ankle relative to its hip point (``h`` the
+        hip-to-sole height) and the shared hip yaw-pitch (see :func:`leg_targets`)."""
         forward = max(-MAX_FORWARD, min(MAX_FORWARD, forward))
         left = max(-MAX_LEFT, min(MAX_LEFT, left))
         turn = max(-MAX_TURN, min(MAX_TURN, turn))
@@ -289,7 +322,7 @@ class Walk:
         if self.standing and not wants:
             self.t = 0.0
             self._cop_prev = None
-            return _legs(0.0, 0.0, self.height, 0.0, 0.0, self.height, 0.0)
+            return 0.0, 0.0, self.height, 0.0, 0.0, self.height, 0.0
 
         period = self.period
         if dt != self._sway_dt:
@@ -343,4 +376,4 @@ class Walk:
             lh, rh = h, h - lift
         else:
             lh, rh = h - lift, h
-        return _legs(lx, ly + sway, lh, rx, ry + sway, rh, hyp)
+        return lx, ly + sway, lh, rx, ry + sway, rh, hyp
