@@ -5,7 +5,18 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from taskhier import NodeRecord, TickRecord, TraceWriter, read_trace
+from taskhier import (
+    Concurrent,
+    Engine,
+    Hierarchy,
+    Module,
+    NodeRecord,
+    Primitive,
+    TickRecord,
+    TraceWriter,
+    read_trace,
+)
+from taskhier.execution.engine import PRIMITIVE
 from taskhier.execution.trace import jsonable
 
 
@@ -47,3 +58,25 @@ def test_states_become_plain_json() -> None:
     assert jsonable(np.array([1.5, 2.5])) == [1.5, 2.5]
     assert jsonable({1: "a"}) == {"1": "a"}
     assert jsonable(object).startswith("<class")
+
+
+def test_the_primitives_of_a_running_concurrent_action_are_leaves_of_the_execution_tree() -> None:
+    legs = Concurrent(Primitive("hip", 0.1), Primitive("knee", lambda s: 2 * s), name="legs")
+    leg = Module("Leg", inputs=("x",), actions=(legs,))
+    engine = Engine(Hierarchy(leg, sensors=["x"]), trace=True)
+    engine.tick({"x": 0.3})
+    motors = [n for n in engine.record().nodes if n.module == PRIMITIVE]
+    assert [(n.path, n.action, n.state) for n in motors] == [
+        ("Leg/hip=0.1", "hip", 0.1),
+        ("Leg/knee=<lambda>", "knee", 0.6),
+    ]
+
+
+def test_named_tuple_states_keep_their_field_names_in_json() -> None:
+    from typing import NamedTuple
+
+    class Spot(NamedTuple):
+        x: float
+        tag: str
+
+    assert jsonable(Spot(1.5, "a")) == {"x": 1.5, "tag": "a"}

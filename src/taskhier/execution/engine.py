@@ -6,15 +6,17 @@ from collections.abc import Callable, Mapping
 from enum import Enum
 from typing import Any
 
-from taskhier.core.actions import Action, Invoke
+from taskhier.core.actions import Action, Concurrent, Invoke, Primitive
 from taskhier.core.errors import ExecutionError
 from taskhier.core.hierarchy import Hierarchy
 from taskhier.execution.clock import Clock, StepClock
-from taskhier.execution.instance import Instance
+from taskhier.execution.instance import EXITED, INTERRUPTED, Instance
 from taskhier.execution.plans import RUNNING, Plan
 from taskhier.execution.trace import NodeRecord, TickRecord
 
 RawNode = tuple[Instance, Any, Any, Action | None, str]
+#: The module name of the records of primitives issued as parts of a ⊗ (e.g. joint motors).
+PRIMITIVE = "(primitive)"
 
 
 class Mode(Enum):
@@ -135,17 +137,33 @@ class Engine:
         """The execution tree of the last tick (requires `trace=True`)."""
         if self.raw is None:
             raise ExecutionError("tracing is off: build the Engine with trace=True")
-        nodes = tuple(
-            NodeRecord(
-                path=inst.path,
-                module=inst.module.name,
-                state=state,
-                block=block,
-                action=None if action is None else action.name,
-                status=status,
+        nodes: list[NodeRecord] = []
+        command = self.command
+        for inst, state, block, action, status in (n for n in self.raw if n is not None):
+            nodes.append(
+                NodeRecord(
+                    path=inst.path,
+                    module=inst.module.name,
+                    state=state,
+                    block=block,
+                    action=None if action is None else action.name,
+                    status=status,
+                )
             )
-            for inst, state, block, action, status in (n for n in self.raw if n is not None)
-        )
+            if isinstance(action, Concurrent) and status not in (EXITED, INTERRUPTED):
+                for part in action.parts:
+                    if isinstance(part, Primitive):
+                        effector = inst.prefix + part.effector
+                        nodes.append(
+                            NodeRecord(
+                                path=f"{inst.path}/{part.name}",
+                                module=PRIMITIVE,
+                                state=command.get(effector),
+                                block=None,
+                                action=effector,
+                                status=status,
+                            )
+                        )
         return TickRecord(
-            tick=self.tick_no, time=self.time, nodes=nodes, command=dict(self.command)
+            tick=self.tick_no, time=self.time, nodes=tuple(nodes), command=dict(command)
         )

@@ -89,6 +89,9 @@ def jsonable(value: Any) -> Any:
         return value
     if isinstance(value, Enum):
         return jsonable(value.value)
+    fields = getattr(value, "_fields", None)
+    if isinstance(value, tuple) and fields is not None:
+        return {name: jsonable(v) for name, v in zip(fields, value, strict=True)}
     if isinstance(value, tuple | list):
         return [jsonable(v) for v in value]
     if isinstance(value, dict):
