@@ -4,6 +4,8 @@ Build `Module`s with `Primitive`, `Invoke`, `Sequential` (⊕) and `Concurrent` 
 validate them as a `Hierarchy`, and run them with an `Engine` in polling or hierarchical mode.
 Give a module a `LearnedPolicy` and train it with a `HierarchicalLearner` (MAXQ-Q, SMDP-Q) or
 a `FlatQLearner` on a `Problem`; `evaluate` runs the learned values in an engine.
+A module's policy may be a `DecisionTree` (hand-written, or distilled from examples with
+scikit-learn's CART by `distil`), compiled into plain Python with `as_policy()`.
 """
 
 from taskhier.core import (
@@ -41,14 +43,17 @@ from taskhier.learning import (
     Problem,
     evaluate,
 )
+from taskhier.policies import Branch, DecisionTree, Leaf, distil, from_sklearn
 
 __version__ = "0.1.0"
 
 __all__ = [
     "NULL",
     "Action",
+    "Branch",
     "Clock",
     "Concurrent",
+    "DecisionTree",
     "Engine",
     "ExecutionError",
     "Exit",
@@ -58,6 +63,7 @@ __all__ = [
     "HierarchyError",
     "Instance",
     "Invoke",
+    "Leaf",
     "LearnedPolicy",
     "ManualClock",
     "Mode",
@@ -73,6 +79,8 @@ __all__ = [
     "TraceWriter",
     "WallClock",
     "__version__",
+    "distil",
     "evaluate",
+    "from_sklearn",
     "read_trace",
 ]
