@@ -9,7 +9,7 @@ import math
 import time
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass
-from typing import IO, Any
+from typing import IO, Any, Protocol
 
 from taskhier.domains.soccer.gamecontroller.controller import MatchRules
 from taskhier.domains.soccer.gamecontroller.protocol import GameState
@@ -17,9 +17,27 @@ from taskhier.domains.soccer.sim.interface import TICK, Controller, JointCommand
 from taskhier.domains.soccer.sim.world import World
 from taskhier.domains.soccer.teams.simple import simple_team
 
-#: A team: (team number, attack direction in radians, player number) → controller.
+#: A team of independent robots: (team number, attack direction in radians, player number)
+#: → that robot's controller.
 TeamFactory = Callable[[int, float, int], Controller]
 HALF_TIME_PAUSE = 2.0
+
+
+class Squad(Protocol):
+    """A team controlled as one: each tick it takes its robots' frames by player number and
+    returns their commands (e.g. one task-hierarchy over the three robots)."""
+
+    def act(self, frames: Mapping[int, SensorFrame]) -> dict[int, JointCommand]: ...
+
+
+@dataclass(frozen=True)
+class SquadTeam:
+    """A team whose robots share one controller: `make(team number, attack direction)`."""
+
+    make: Callable[[int, float], Squad]
+
+
+Team = TeamFactory | SquadTeam
 
 
 @dataclass(frozen=True)
@@ -60,8 +78,8 @@ Decide = Callable[[World, Mapping[str, SensorFrame]], dict[str, JointCommand]]
 
 
 def play_match(
-    team_a: TeamFactory,
-    team_b: TeamFactory,
+    team_a: Team,
+    team_b: Team,
     *,
     rules: MatchRules | None = None,
     seed: int = 0,
@@ -75,12 +93,30 @@ def play_match(
     """
     world = World(seed=seed, rules=rules)
     controllers: dict[str, Controller] = {}
-    for robot in world.robots.values():
-        factory, attack = (team_a, 0.0) if robot.team == "A" else (team_b, math.pi)
-        controllers[robot.name] = factory(robot.team_number, attack, robot.player)
+    squads: dict[str, Squad] = {}
+    for label, team, attack in (("A", team_a, 0.0), ("B", team_b, math.pi)):
+        if isinstance(team, SquadTeam):
+            squads[label] = team.make(world.team_numbers[label], attack)
+            continue
+        for robot in world.robots.values():
+            if robot.team == label:
+                controllers[robot.name] = team(robot.team_number, attack, robot.player)
+    members = {
+        label: {r.player: r.name for r in world.robots.values() if r.team == label}
+        for label in squads
+    }
 
     def decide(_: World, frames: Mapping[str, SensorFrame]) -> dict[str, JointCommand]:
-        return {name: controllers[name].act(frame) for name, frame in frames.items()}
+        commands = {
+            name: controllers[name].act(frame)
+            for name, frame in frames.items()
+            if name in controllers
+        }
+        for label, squad in squads.items():
+            names = members[label]
+            answers = squad.act({p: frames[n] for p, n in names.items() if n in frames})
+            commands.update((names[p], command) for p, command in answers.items())
+        return commands
 
     return run_match(world, decide, record=record, on_tick=on_tick)
 
@@ -147,5 +183,14 @@ class _Stand:
         return JointCommand()
 
 
-#: Teams by name, for the command line and for robot processes.
+def runswift_team(team_number: int, attack: float) -> Squad:
+    """The rUNSWift 2010 team: one nine-level hierarchy over its three robots."""
+    from taskhier.domains.soccer.runswift.team import RunswiftTeam
+
+    return RunswiftTeam(team_number, attack)
+
+
+#: Teams of independent robots by name, for the command line and for robot processes.
 TEAMS: dict[str, TeamFactory] = {"stand": standing_team, "simple": simple_team}
+#: Teams controlled as one, by name (in-process only: their robots share an engine).
+SQUADS: dict[str, SquadTeam] = {"runswift2010": SquadTeam(runswift_team)}

@@ -1,0 +1,632 @@
+"""The rUNSWift 2010 team's behaviour levels, from the game controller down to the walk
+(paper Fig. 6), built on the motion levels of :mod:`.motion`.
+
+::
+
+    GameController ── ⊗ Player1 … Player3            (one branch per robot, each in its scope)
+    Player ─┬─ GetUp            fallen
+            ├─ StandStill       penalised
+            ├─ Ready            READY: walk to the kick-off position
+            ├─ Stand            INITIAL, SET, FINISHED: stand, the head tracks the ball
+            └─ Role             PLAYING
+    Role ───┬─ Goalie           player 1
+            ├─ Striker          Algorithm 1 (decision tree with hysteresis T1, T2)
+            └─ Supporter
+    Striker ┬─ Search           ball lost: turn, head sweeping
+            ├─ Localise ⊕ ApproachBall
+            └─ Kick(L) | Kick(R)
+    ApproachBall ── HeadTrack ⊗ Body      Localise ── LookAround ⊗ Body
+    Body (walk types: straight, slow, circle, align) ── Walk ── LeftLeg ⊗ RightLeg ── motors
+
+Behaviour modules decide every :data:`BEHAVIOUR_PERIOD` ticks (about the camera's 30 Hz);
+the walk, legs and motors every 10 ms tick. Perception modules (:mod:`.perception`) feed the
+ball and the pose to whichever module reads them.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Hashable, Sequence
+from dataclasses import dataclass
+from typing import Any, Final, NamedTuple
+
+from taskhier.core.actions import Action, Concurrent, Invoke, Sequential
+from taskhier.core.exits import Exit
+from taskhier.core.hierarchy import Hierarchy
+from taskhier.core.module import Module
+from taskhier.domains.soccer.runswift.motion import (
+    HEAD,
+    Motion,
+    getup_module,
+    hold,
+    kick_module,
+    motors,
+    still,
+    walk_module,
+)
+from taskhier.domains.soccer.runswift.perception import Ball, ball_tracker, localiser
+from taskhier.domains.soccer.sim.field import DEFAULT_FIELD
+from taskhier.domains.soccer.sim.gait import MAX_FORWARD, MAX_LEFT, MAX_TURN
+from taskhier.domains.soccer.teams.simple import (
+    HEAD_CENTRE,
+    LEG_SWITCH,
+    approach_command,
+    circle_command,
+    head_targets,
+    kickable,
+    scan_targets,
+)
+from taskhier.execution.instance import Instance
+from taskhier.perception import PoseEstimate
+from taskhier.policies import ROLE_CONSTANTS, DecisionTree, role_tree
+
+#: Behaviour decides every 3 ticks of 10 ms (33 Hz, about the camera's 30 Hz).
+BEHAVIOUR_PERIOD: Final = 3
+#: Sensors every player reads (in its scope, e.g. ``P2.time``); the root reads ``game_state``.
+PLAYER_SENSORS: Final = (
+    "time",
+    "motion",
+    "perception",
+    "cop",
+    "fallen",
+    "game_state",
+    "penalised",
+    "kickoff",
+    "attack",
+    "player",
+    "other_ball_distance",
+)
+#: The striker kicks when the opponent goal is within this bearing (rad).
+KICK_AIM: Final = 0.35
+#: An approach is repeated (after localising) every so many seconds.
+APPROACH_TIME: Final = 4.0
+LOCALISE_MIN: Final = 0.7
+LOCALISE_MAX: Final = 2.0
+CIRCLE_START: Final = 0.6
+CIRCLE_STOP: Final = 0.25
+CIRCLE_NEAR: Final = 0.45
+SLOW_NEAR: Final = 0.8
+SEARCH_TURN: Final = 0.3
+#: The goalie leaves its line for a ball nearer its goal than INTERCEPT (m), and goes back
+#: when the ball is farther than RETREAT.
+INTERCEPT: Final = 1.2
+RETREAT: Final = 1.8
+#: Seconds after the last sighting when the ball's distance stops counting for the role.
+BALL_FORGOTTEN: Final = 6.0
+SUPPORT_BEHIND: Final = 1.0
+SUPPORT_SIDE: Final = 1.0
+_GOAL_X: Final = DEFAULT_FIELD.half_length
+
+PLAYER_POLICY: Final = """\
+if getting_up: getup  [fallen]
+elif penalised: stand_still  [penalised]
+elif game_state == 'READY': ready  [ready]
+elif game_state == 'PLAYING': role  [playing]
+else: stand  [waiting]
+"""
+"""The player module's policy: how it reacts to its game state (paper §III)."""
+
+
+def _clip(v: float, lo: float, hi: float) -> float:
+    return lo if v < lo else hi if v > hi else v
+
+
+def _wrap(a: float) -> float:
+    return math.remainder(a, 2.0 * math.pi)
+
+
+def to_robot(pose: PoseEstimate, x: float, y: float) -> tuple[float, float]:
+    """A field point in the robot's frame (x ahead, y left)."""
+    dx, dy = x - pose.x, y - pose.y
+    c, s = math.cos(pose.theta), math.sin(pose.theta)
+    return c * dx + s * dy, -s * dx + c * dy
+
+
+def to_field(pose: PoseEstimate, x: float, y: float) -> tuple[float, float]:
+    """A robot-frame point on the field."""
+    c, s = math.cos(pose.theta), math.sin(pose.theta)
+    return pose.x + c * x - s * y, pose.y + s * x + c * y
+
+
+def goal_bearing(pose: PoseEstimate, attack: float) -> float:
+    """Bearing (rad) of the opponent goal's centre; ``attack`` is +1 attacking +x, else −1."""
+    gx, gy = to_robot(pose, attack * _GOAL_X, 0.0)
+    return math.atan2(gy, gx)
+
+
+def walk_to_command(
+    pose: PoseEstimate, target: tuple[float, float, float]
+) -> tuple[float, float, float, bool]:
+    """``(forward, left, turn, arrived)`` per step towards a field pose: turn and walk while
+    far, then step onto it and turn to its heading."""
+    dx, dy = to_robot(pose, target[0], target[1])
+    distance = math.hypot(dx, dy)
+    turn_left = _wrap(target[2] - pose.theta)
+    if distance > 0.3:
+        aim = math.atan2(dy, dx)
+        speed = _clip(1.0 - abs(aim) / 0.9, 0.0, 1.0) * _clip(distance / 0.5, 0.3, 1.0)
+        return MAX_FORWARD * speed, 0.0, _clip(0.8 * aim, -MAX_TURN, MAX_TURN), False
+    if distance < 0.12 and abs(turn_left) < 0.3:
+        return 0.0, 0.0, 0.0, True
+    forward = _clip(0.5 * dx, -0.03, 0.03)
+    left = _clip(0.5 * dy, -MAX_LEFT, MAX_LEFT)
+    return forward, left, _clip(0.5 * turn_left, -MAX_TURN, MAX_TURN), False
+
+
+# --- states -------------------------------------------------------------------------------
+
+
+class HeadState(NamedTuple):
+    """Where the head looks this tick and whether it is tracking the ball."""
+
+    tracking: bool
+    head: dict[str, float]
+
+    def __repr__(self) -> str:
+        return f"HeadState({'tracking' if self.tracking else 'sweeping'})"
+
+
+class WalkTarget(NamedTuple):
+    """A walk towards a field pose."""
+
+    forward: float
+    left: float
+    turn: float
+    arrived: bool
+
+    def __repr__(self) -> str:
+        return f"WalkTarget({_walk_text(self)}, arrived={self.arrived})"
+
+
+class BodyState(NamedTuple):
+    """The approach's walk type and its command this tick."""
+
+    walk_type: str
+    forward: float
+    left: float
+    turn: float
+
+    def __repr__(self) -> str:
+        return f"BodyState({self.walk_type}, {_walk_text(self)})"
+
+
+@dataclass
+class _Timer:
+    start: float | None = None
+
+
+class TimedState(NamedTuple):
+    """Seconds since the invocation began, and what ends it."""
+
+    elapsed: float
+    done: bool
+
+
+@dataclass
+class _LegChoice:
+    leg: str = "R"
+    circling: bool = False
+
+    def update(self, ball: Ball) -> str:
+        """The kicking foot follows the ball's side, with a dead band against dithering."""
+        if ball.feet_y > LEG_SWITCH:
+            self.leg = "L"
+        elif ball.feet_y < -LEG_SWITCH:
+            self.leg = "R"
+        return self.leg
+
+
+class StrikerState(NamedTuple):
+    """``phase``: search, approach or kick (with ``leg``); ``localised`` for the ⊕ order."""
+
+    phase: str
+    leg: str
+    localised: bool
+
+
+class RoleState(NamedTuple):
+    """Algorithm 1's variables, plus the player number (player 1 keeps goal)."""
+
+    player: int
+    role: str | None
+    last_role: str
+    ball_dist: float
+    other_dist: float
+    mode: str = "role"
+
+    def __repr__(self) -> str:
+        return (
+            f"RoleState(player={self.player}, role={self.role}, last_role={self.last_role}, "
+            f"ball_dist={self.ball_dist:.2f}, other_dist={self.other_dist:.2f})"
+        )
+
+
+class PlayerState(NamedTuple):
+    """What the player reacts to (and the ball's block: reading the tracker every tick keeps
+    the filters integrating the odometry whatever the player does)."""
+
+    game_state: str
+    penalised: bool
+    getting_up: bool
+    ball: str
+
+
+def role_distance(ball: Ball) -> float:
+    """The ball distance the role decision uses: the tracker's estimate, even while the eye
+    is off the ball (localising), until it is :data:`BALL_FORGOTTEN` s old."""
+    return math.inf if ball.estimate.age > BALL_FORGOTTEN else ball.distance
+
+
+def kick_ready(ball: Ball, leg: str, goal: float) -> bool:
+    """Whether the ball sits at ``leg``'s kick spot with the goal ahead."""
+    return (
+        ball.block != "lost"
+        and kickable(ball.feet_x, ball.feet_y, leg)  # type: ignore[arg-type]
+        and abs(goal) < KICK_AIM
+    )
+
+
+# --- the hierarchy ------------------------------------------------------------------------
+
+
+def build_hierarchy(
+    players: Sequence[int] = (1, 2, 3),
+    *,
+    thresholds: dict[str, float] | None = None,
+) -> Hierarchy:
+    """The team's task-hierarchy: a game controller over one scoped player per robot.
+
+    ``thresholds`` are Algorithm 1's T1 and T2 (m); zeros remove its hysteresis."""
+    ball = ball_tracker()
+    pose = localiser()
+    walk = walk_module()
+
+    def timed(limit: float, early: Any = None) -> dict[str, Any]:
+        """A module's timer: ``elapsed`` since its invocation, ``done`` after ``limit`` s or
+        when ``early(inputs…)`` holds."""
+
+        def observe(m: _Timer, now: float, *inputs: Any) -> TimedState:
+            if m.start is None:
+                m.start = now
+            elapsed = now - m.start
+            done = elapsed >= limit or (early is not None and early(elapsed, *inputs))
+            return TimedState(elapsed, done)
+
+        def restart(inst: Instance) -> None:
+            inst.memory.start = None
+
+        return {
+            "memory": _Timer,
+            "observe": observe,
+            "on_start": restart,
+            "exits": (Exit(lambda s: s.done),),
+        }
+
+    # Heads: track the ball, or sweep (to find it, or to see goal posts).
+    track = Concurrent(*motors(HEAD, "head"), name="track")
+    sweep = Concurrent(*motors(HEAD, "head"), name="sweep")
+
+    def head_observe(b: Ball, now: float) -> HeadState:
+        if b.block == "lost":
+            return HeadState(False, scan_targets(now))
+        return HeadState(True, head_targets(b.distance, b.bearing))
+
+    head_track = Module(
+        "HeadTrack",
+        inputs=(ball, "time"),
+        observe=head_observe,
+        actions=(track, sweep),
+        policy=lambda s: track if s.tracking else sweep,
+        period=BEHAVIOUR_PERIOD,
+        doc="the head follows the ball; sweeps when it is lost",
+    )
+    look_around = Module(
+        "LookAround",
+        inputs=("time",),
+        observe=lambda now: HeadState(False, scan_targets(now)),
+        actions=(Concurrent(*motors(HEAD, "head"), name="sweep"),),
+        doc="the head sweeps for goal posts (the eye is off the ball)",
+    )
+
+    # WalkTo: a field pose, from the localiser (READY, the supporter, the goalie's patrol).
+    walk_to = Module(
+        "WalkTo",
+        inputs=("@target", pose),
+        observe=lambda target, p: WalkTarget(*walk_to_command(p, target)),
+        partition=lambda s: s.arrived,
+        actions=(
+            Invoke(
+                walk,
+                forward=lambda s: s.forward,
+                left=lambda s: s.left,
+                turn=lambda s: s.turn,
+                power=1.0,
+            ),
+        ),
+        period=BEHAVIOUR_PERIOD,
+        doc="walk to a field position and heading",
+    )
+
+    # Body: the approach's walk types, parameters set by state.
+    def body_observe(m: _LegChoice, b: Ball, p: PoseEstimate, attack: float) -> BodyState:
+        leg = m.update(b)
+        goal = goal_bearing(p, attack)
+        near = b.distance < CIRCLE_NEAR + (0.25 if m.circling else 0.0)
+        m.circling = near and abs(goal) > (CIRCLE_STOP if m.circling else CIRCLE_START)
+        if m.circling:
+            return BodyState("circle", *circle_command(b.distance, b.bearing, goal))
+        forward, left, turn = approach_command(b.feet_x, b.feet_y, leg, goal)  # type: ignore[arg-type]
+        if b.distance < 0.3:
+            return BodyState("align", forward, left, turn)
+        return BodyState("slow" if b.distance < SLOW_NEAR else "straight", forward, left, turn)
+
+    def walk_type(kind: str, power: float) -> Invoke:
+        return Invoke(
+            walk,
+            instance=f"Walk[{kind}]",
+            name=kind,
+            forward=lambda s: s.forward,
+            left=lambda s: s.left,
+            turn=lambda s: s.turn,
+            power=power,
+        )
+
+    walk_types = {
+        "straight": walk_type("straight", 1.0),
+        "slow": walk_type("slow", 0.7),
+        "circle": walk_type("circle", 1.0),
+        "align": walk_type("align", 1.0),
+    }
+    body = Module(
+        "Body",
+        inputs=(ball, pose, "attack"),
+        memory=_LegChoice,
+        observe=body_observe,
+        actions=tuple(walk_types.values()),
+        policy=lambda s: walk_types[s.walk_type],
+        period=BEHAVIOUR_PERIOD,
+        doc="walk at the ball, slow near it, circle to face the goal, align for the kick",
+    )
+
+    approach_ball = Module(
+        "ApproachBall",
+        inputs=("time", ball, pose, "attack"),
+        actions=(Concurrent(Invoke(head_track), Invoke(body), name="head⊗body"),),
+        **timed(
+            APPROACH_TIME,
+            lambda _, b, p, attack: (
+                b.block == "lost" or kick_ready(b, _side(b), goal_bearing(p, attack))
+            ),
+        ),
+        doc="head tracks the ball while the body walks to it",
+    )
+    localise = Module(
+        "Localise",
+        inputs=("time", pose),
+        actions=(Concurrent(Invoke(look_around), Invoke(body), name="look⊗body"),),
+        **timed(
+            LOCALISE_MAX, lambda elapsed, p: elapsed >= LOCALISE_MIN and p.block == "localised"
+        ),
+        doc="look for the goal posts (taking the eye off the ball) while walking on",
+    )
+    search = Module(
+        "Search",
+        actions=(
+            Concurrent(
+                Invoke(look_around),
+                Invoke(walk, forward=0.0, left=0.0, turn=SEARCH_TURN, power=1.0),
+                name="sweep⊗turn",
+            ),
+        ),
+        doc="turn on the spot with the head sweeping until the ball is seen",
+    )
+    kick = kick_module(walk)
+    kicks = {leg: Invoke(kick, instance=f"Kick{leg}", leg=leg, name=f"kick({leg})") for leg in "LR"}
+
+    def approach_order(s: StrikerState, remaining: Sequence[Invoke]) -> Invoke:
+        first = "ApproachBall" if s.localised else "Localise"
+        return next((r for r in remaining if r.instance == first), remaining[0])
+
+    localise_and_approach = Sequential(
+        Invoke(localise), Invoke(approach_ball), choose=approach_order, name="localise⊕approach"
+    )
+
+    def striker_observe(
+        m: _LegChoice, b: Ball, p: PoseEstimate, attack: float, kick_l: bool, kick_r: bool
+    ) -> StrikerState:
+        localised = p.block == "localised"
+        if kick_l or kick_r:
+            return StrikerState("kick", "L" if kick_l else "R", localised)
+        leg = m.update(b)
+        if b.block == "lost":
+            return StrikerState("search", leg, localised)
+        if kick_ready(b, leg, goal_bearing(p, attack)):
+            return StrikerState("kick", leg, localised)
+        return StrikerState("approach", leg, localised)
+
+    striker_actions: dict[str, Action] = {
+        "search": Invoke(search),
+        "approach": localise_and_approach,
+    }
+    striker = Module(
+        "Striker",
+        inputs=(ball, pose, "attack", "KickL", "KickR"),
+        memory=_LegChoice,
+        observe=striker_observe,
+        actions=(*striker_actions.values(), *kicks.values()),
+        policy=lambda s: kicks[s.leg] if s.phase == "kick" else striker_actions[s.phase],
+        period=BEHAVIOUR_PERIOD,
+        doc="search for the ball, approach it from the right side, kick towards the goal",
+    )
+
+    def support_target(b: Ball, p: PoseEstimate, attack: float) -> tuple[float, float, float]:
+        if b.block == "lost":
+            return -attack * 1.0, 0.0, 0.0 if attack > 0 else math.pi
+        bx, by = to_field(p, b.estimate.x, b.estimate.y)
+        side = -1.0 if by > 0 else 1.0
+        x = _clip(bx - attack * SUPPORT_BEHIND, -_GOAL_X + 0.5, _GOAL_X - 0.5)
+        y = _clip(
+            by + side * SUPPORT_SIDE,
+            -DEFAULT_FIELD.half_width + 0.3,
+            DEFAULT_FIELD.half_width - 0.3,
+        )
+        return x, y, math.atan2(by - y, bx - x)
+
+    supporter = Module(
+        "Supporter",
+        inputs=(ball, pose, "attack"),
+        observe=lambda b, p, attack: support_target(b, p, attack),
+        actions=(
+            Concurrent(Invoke(head_track), Invoke(walk_to, target=lambda s: s), name="cover"),
+        ),
+        period=BEHAVIOUR_PERIOD,
+        doc="cover about 1 m behind and 1 m beside the ball",
+    )
+
+    @dataclass
+    class _GoalieMemory:
+        intercepting: bool = False
+
+    class GoalieState(NamedTuple):
+        intercepting: bool
+        target: tuple[float, float, float]
+
+    def goalie_observe(m: _GoalieMemory, b: Ball, p: PoseEstimate, attack: float) -> GoalieState:
+        own_x = -attack * _GOAL_X
+        line = own_x + attack * 0.25
+        if b.block == "lost":
+            m.intercepting = False
+            return GoalieState(False, (line, 0.0, 0.0 if attack > 0 else math.pi))
+        bx, by = to_field(p, b.estimate.x, b.estimate.y)
+        danger = math.hypot(bx - own_x, by)
+        m.intercepting = danger < (RETREAT if m.intercepting else INTERCEPT)
+        y = _clip(0.4 * by, -0.5, 0.5)
+        return GoalieState(m.intercepting, (line, y, 0.0 if attack > 0 else math.pi))
+
+    patrol = Concurrent(
+        Invoke(head_track), Invoke(walk_to, target=lambda s: s.target), name="patrol"
+    )
+    intercept = Invoke(striker, name="intercept")
+    goalie = Module(
+        "Goalie",
+        inputs=(ball, pose, "attack"),
+        memory=_GoalieMemory,
+        observe=goalie_observe,
+        actions=(patrol, intercept),
+        policy=lambda s: intercept if s.intercepting else patrol,
+        period=BEHAVIOUR_PERIOD,
+        doc="patrol the goal line; go for the ball when it comes close",
+    )
+
+    # What the player's policy would choose now (a fall counting as getting up): the modes
+    # exit when it changes, so that hierarchical execution, too, follows the game.
+    player_labels = DecisionTree.parse(PLAYER_POLICY).compile("attrs")
+    situation = Module(
+        "Situation",
+        inputs=("game_state", "penalised", "fallen"),
+        observe=lambda state, penalised, fallen: player_labels(
+            PlayerState(state.name, penalised, fallen is not None, "")
+        ),
+        doc="the player's mode by its policy: getup, stand_still, ready, role or stand",
+    )
+
+    roles: dict[Hashable, Invoke] = {
+        "striker": Invoke(striker),
+        "supporter": Invoke(supporter),
+        "goalie": Invoke(goalie),
+    }
+    tree = role_tree(thresholds or ROLE_CONSTANTS).bind(roles)
+    algorithm_1 = tree.as_policy()
+
+    @dataclass
+    class _RoleMemory:
+        role: str | None = None
+
+    def role_observe(m: _RoleMemory, player: int, b: Ball, other: float, mode: str) -> RoleState:
+        distance = role_distance(b)
+        return RoleState(player, m.role, m.role or "striker", distance, other, mode)
+
+    class RolePolicy:
+        """Algorithm 1 for players 2 and 3, goalie for player 1; remembers the last role."""
+
+        def choose(self, inst: Instance) -> Action:
+            s: RoleState = inst.state
+            action: Invoke = roles["goalie"] if s.player == 1 else algorithm_1(s)
+            inst.memory.role = action.instance.lower()
+            return action
+
+    role = Module(
+        "Role",
+        inputs=("player", ball, "other_ball_distance", situation),
+        memory=_RoleMemory,
+        observe=role_observe,
+        actions=tuple(roles.values()),
+        policy=RolePolicy(),
+        exits=(Exit(lambda s: s.mode != "role"),),
+        period=BEHAVIOUR_PERIOD,
+        doc="goalie for player 1; striker or supporter by Algorithm 1 (hysteresis T1, T2)",
+    )
+
+    getup = getup_module()
+    stand = Module(
+        "Stand",
+        inputs=(situation,),
+        actions=(Concurrent(Invoke(head_track), still(walk), name="stand⊗look"),),
+        exits=(Exit(lambda mode: mode != "stand"),),
+        doc="stand; the head may move (SET)",
+    )
+    stand_still = Module(
+        "StandStill",
+        inputs=(situation,),
+        actions=(Concurrent(*hold(HEAD, HEAD_CENTRE, "centre"), still(walk), name="still"),),
+        exits=(Exit(lambda mode: mode != "stand_still"),),
+        doc="penalised: stand still, head centred",
+    )
+    ready = Module(
+        "Ready",
+        inputs=("kickoff", situation),
+        actions=(
+            Concurrent(Invoke(look_around), Invoke(walk_to, target=lambda s: s[0]), name="go"),
+        ),
+        exits=(Exit(lambda s: s[1] != "ready"),),
+        doc="READY: walk to the kick-off position, looking around to localise",
+    )
+    modes: dict[Hashable, Invoke] = {
+        "getup": Invoke(getup),
+        "stand_still": Invoke(stand_still),
+        "ready": Invoke(ready),
+        "role": Invoke(role),
+        "stand": Invoke(stand),
+    }
+    player_tree = DecisionTree.parse(PLAYER_POLICY).bind(modes)
+    player = Module(
+        "Player",
+        inputs=("game_state", "penalised", "GetUp", ball),
+        observe=lambda state, penalised, busy, b: PlayerState(state.name, penalised, busy, b.block),
+        actions=tuple(modes.values()),
+        policy=player_tree.as_policy(),
+        doc="react to the robot's game state: walk in, stand, play, get up",
+    )
+
+    branches = [Invoke(player, instance=f"Player{n}", scope=f"P{n}") for n in players]
+    launch: Action = branches[0] if len(branches) == 1 else Concurrent(*branches, name="players")
+    root = Module(
+        "GameController",
+        inputs=("game_state",),
+        observe=lambda state: state.name,
+        actions=(launch,),
+        doc="the game states; every state runs the players concurrently (paper Fig. 2)",
+    )
+    return Hierarchy(root, sensors=PLAYER_SENSORS)
+
+
+def _walk_text(s: WalkTarget | BodyState) -> str:
+    return f"forward={s.forward * 100:.1f} cm, left={s.left * 100:.1f} cm, turn={s.turn:.2f}"
+
+
+def _side(ball: Ball) -> str:
+    """The foot on the ball's side (for the approach's exit; the striker keeps its own)."""
+    return "L" if ball.feet_y > 0.0 else "R"
+
+
+__all__ = ["BEHAVIOUR_PERIOD", "PLAYER_SENSORS", "Motion", "build_hierarchy"]

@@ -1,0 +1,191 @@
+"""The rUNSWift 2010 team: one task-hierarchy for the three robots, ticked once per 10 ms.
+
+The game controller at the root runs one player branch per robot (each in its scope ``P1``,
+``P2``, ``P3``), so a tick of the team's engine is a tick of all three robots: each branch
+reads its own robot's sensors and commands its own robot's 21 joints. Around the engine,
+each robot keeps what a Nao's lower layers keep: its GameController receiver, a fall
+detector on the IMU, its motion generators and its filters. The players share their ball
+distances (the team's wireless) for the role decision.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Mapping, Sequence
+from typing import Any, Final
+
+from taskhier.domains.soccer.gamecontroller.protocol import GameState
+from taskhier.domains.soccer.gamecontroller.receiver import GameStateReceiver
+from taskhier.domains.soccer.runswift.behaviour import (
+    PLAYER_SENSORS,
+    build_hierarchy,
+    role_distance,
+)
+from taskhier.domains.soccer.runswift.motion import Motion
+from taskhier.domains.soccer.runswift.perception import Perception
+from taskhier.domains.soccer.sim.interface import JointCommand, SensorFrame
+from taskhier.domains.soccer.sim.world import DEFENDING, KICKOFF
+from taskhier.domains.soccer.teams.simple import RETURN_HEADING, FallDetector
+from taskhier.execution.clock import ManualClock
+from taskhier.execution.engine import Engine, Mode
+from taskhier.execution.trace import TickRecord
+
+#: Where the referee puts a robot coming back from a penalty: its kick-off x, on the −y
+#: touch line, facing the field (the simulator's rule).
+_TOUCH_LINE_Y: Final = -2.0
+
+
+class _Robot:
+    """One robot's layers below the behaviour."""
+
+    __slots__ = ("motion", "perception", "player", "prefix", "receiver", "was_penalised", "was_set")
+
+    def __init__(self, team_number: int, player: int, seed: int) -> None:
+        self.player = player
+        self.prefix = f"P{player}."
+        self.receiver = GameStateReceiver(team_number)
+        self.motion = Motion()
+        self.perception = Perception(seed)
+        self.was_set = False
+        self.was_penalised = False
+
+
+class RunswiftTeam:
+    """The team's controller: :meth:`act` takes the three robots' frames of one tick and
+    returns their joint commands.
+
+    ``attack_direction`` is the field direction of the opponent goal (0: towards +x).
+    ``mode`` is the engine's execution mode; ``thresholds`` Algorithm 1's T1 and T2;
+    ``trace=True`` keeps each tick's execution tree (:meth:`record`).
+    """
+
+    def __init__(
+        self,
+        team_number: int,
+        attack_direction: float = 0.0,
+        players: Sequence[int] = (1, 2, 3),
+        *,
+        mode: Mode | str = Mode.POLLING,
+        thresholds: dict[str, float] | None = None,
+        trace: bool = False,
+        seed: int = 0,
+    ) -> None:
+        self.team_number = team_number
+        self.attack = 1.0 if math.cos(attack_direction) >= 0.0 else -1.0
+        self.players = tuple(players)
+        self.hierarchy = build_hierarchy(self.players, thresholds=thresholds)
+        self.clock = ManualClock()
+        self.engine = Engine(self.hierarchy, mode=mode, trace=trace, clock=self.clock)
+        self.robots = {p: _Robot(team_number, p, seed * 10 + p) for p in self.players}
+        self.fall_detector = FallDetector()
+        self.sensors: dict[str, Any] = {"game_state": GameState.INITIAL}
+        for robot in self.robots.values():
+            for name in PLAYER_SENSORS:
+                self.sensors[robot.prefix + name] = None
+            self.sensors[robot.prefix + "motion"] = robot.motion
+            self.sensors[robot.prefix + "perception"] = robot.perception
+            self.sensors[robot.prefix + "attack"] = self.attack
+            self.sensors[robot.prefix + "player"] = robot.player
+            self._placed(robot, GameState.INITIAL, kicking=True)
+        self.last_roles: dict[int, str | None] = dict.fromkeys(self.players)
+
+    # ----------------------------------------------------------------- geometry
+    def _kickoff(self, player: int, kicking: bool) -> tuple[float, float, float]:
+        table = KICKOFF if kicking else DEFENDING
+        x, y = table[(player - 1) % len(table)]
+        if self.attack < 0:
+            return -x, -y, math.pi
+        return x, y, 0.0
+
+    def _kicking(self, robot: _Robot) -> bool:
+        data = robot.receiver.latest
+        team = robot.receiver.our_team
+        if data is None or team is None:
+            return True
+        if data.version == 7:
+            return data.kicking_team == team.colour
+        return data.kicking_team == self.team_number
+
+    def _placed(self, robot: _Robot, state: GameState, *, kicking: bool) -> None:
+        robot.perception.placed(self._kickoff(robot.player, kicking))
+        robot.motion.reset()
+
+    # ----------------------------------------------------------------- one tick
+    def act(self, frames: Mapping[int, SensorFrame]) -> dict[int, JointCommand]:
+        """One tick for the robots whose frames are given (by player number)."""
+        sensors = self.sensors
+        distances: dict[int, float] = {}
+        for player, frame in frames.items():
+            robot = self.robots[player]
+            prefix = robot.prefix
+            now = frame.time
+            for packet in frame.game_packets:
+                robot.receiver.feed(packet, now)
+            state = robot.receiver.state or GameState.INITIAL
+            penalised = robot.receiver.penalised(player)
+            is_set = state is GameState.SET
+            if is_set and not robot.was_set:
+                self._placed(robot, state, kicking=self._kicking(robot))
+            elif robot.was_penalised and not penalised:
+                x, _, _ = self._kickoff(player, self._kicking(robot))
+                robot.perception.placed((x, _TOUCH_LINE_Y, RETURN_HEADING), spread=0.1)
+            robot.was_set = is_set
+            robot.was_penalised = penalised
+            robot.perception.frame = frame
+            sensors[prefix + "time"] = now
+            sensors[prefix + "game_state"] = state
+            sensors[prefix + "penalised"] = penalised
+            sensors[prefix + "fallen"] = self.fall_detector(frame.imu)
+            sensors[prefix + "cop"] = _coronal_cop(frame.foot_sensors)
+            sensors[prefix + "kickoff"] = self._kickoff(player, self._kicking(robot))
+            sensors["game_state"] = state
+            ball = robot.perception.ball_state()
+            fit = not penalised and sensors[prefix + "fallen"] is None and player != 1
+            distances[player] = role_distance(ball) if fit else math.inf
+        for player in frames:
+            others = [d for p, d in distances.items() if p != player]
+            sensors[f"P{player}.other_ball_distance"] = min(others, default=math.inf)
+        self.clock.set(max(frame.time for frame in frames.values()))
+        command = self.engine.tick(sensors)
+        out: dict[int, dict[str, float]] = {p: {} for p in frames}
+        for effector, value in command.items():
+            scope, _, joint = effector.partition(".")
+            out[int(scope[1:])][joint] = value
+        return {p: JointCommand(targets) for p, targets in out.items()}
+
+    # ----------------------------------------------------------------- inspection
+    def record(self) -> TickRecord:
+        """The last tick's execution tree (requires ``trace=True``)."""
+        return self.engine.record()
+
+    def robot_tree(self, player: int) -> TickRecord:
+        """The last tick's execution tree of one robot: the game controller and that robot's
+        branch, down to its leg motors (paper Fig. 7; requires ``trace=True``)."""
+        return robot_branch(self.engine.record(), player)
+
+    def role(self, player: int) -> str | None:
+        """The role player ``player`` chose last (striker, supporter or goalie)."""
+        inst = self.engine.instance(f"GameController/Player{player}/Role")
+        role: str | None = inst.memory.role
+        return role
+
+
+def _coronal_cop(feet: Mapping[str, tuple[float, float, float, float]]) -> float | None:
+    """Where the weight is between the feet, −1 (all on the right) to +1 (all on the left),
+    from the force sensors; None when neither foot bears weight (lying, or in the air)."""
+    left, right = sum(feet["L"]), sum(feet["R"])
+    total = left + right
+    return None if total <= 1e-6 else (left - right) / total
+
+
+def robot_branch(record: TickRecord, player: int) -> TickRecord:
+    """The part of a team's execution tree that belongs to robot ``player``."""
+    own = f"GameController/Player{player}"
+    nodes = tuple(
+        n
+        for n in record.nodes
+        if n.path == "GameController" or n.path.split("/")[:2] == own.split("/")
+    )
+    prefix = f"P{player}."
+    command = {k: v for k, v in record.command.items() if k.startswith(prefix)}
+    return TickRecord(tick=record.tick, time=record.time, nodes=nodes, command=command)
