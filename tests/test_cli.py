@@ -203,3 +203,38 @@ def test_soccer_with_one_process_per_robot(capsys: pytest.CaptureFixture[str]) -
     assert data["simulated_seconds"] > 2.0
     assert main(["soccer", "--half-seconds", "-1"]) == 2
     assert "must be positive" in capsys.readouterr().err
+
+
+def test_runswift_plays_records_its_trees_and_tree_shows_one_robot(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    trace = tmp_path / "team.jsonl"
+    args = ["soccer", "--team-a", "runswift2010", "--team-b", "simple", "--halves", "1"]
+    args += ["--half-seconds", "6", "--ready-seconds", "2", "--set-seconds", "1", "--json"]
+    assert main([*args, "--trace", str(trace), "--trace-every", "20"]) == 0
+    result = json.loads(capsys.readouterr().out)
+    assert result["team_a"] == "runswift2010" and result["simulated_seconds"] > 9
+    assert main(["tree", str(trace), "--robot", "3", "--at", "8", "--json"]) == 0
+    tree = json.loads(capsys.readouterr().out)
+    paths = [n["path"] for n in tree["nodes"]]
+    assert paths[0] == "GameController"
+    assert all(p == "GameController" or p.startswith("GameController/Player3") for p in paths)
+    assert any(p.endswith("LKneePitch") for p in paths), "down to the leg motors"
+
+
+def test_tree_live_and_its_errors(capsys: pytest.CaptureFixture[str]) -> None:
+    assert main(["tree", "--robot", "2", "--at", "5", "--seconds", "4"]) == 0
+    assert "Player2" in capsys.readouterr().out
+    assert main(["tree", "--robot", "4", "--at", "5"]) == 2
+    assert "--robot must be 1, 2 or 3" in capsys.readouterr().err
+    assert main(["tree", "--robot", "2"]) == 2
+    assert main(["soccer", "--team-a", "runswift2010", "--processes"]) == 2
+    assert "in-process" in capsys.readouterr().err
+
+
+def test_graph_runswift2010_is_the_whole_task_graph(tmp_path: Path) -> None:
+    out = tmp_path / "runswift.dot"
+    assert main(["graph", "runswift2010", "--output", str(out)]) == 0
+    text = out.read_text()
+    for module in ("GameController", "Player", "Role", "Striker", "ApproachBall", "LeftLeg"):
+        assert f'"{module}"' in text

@@ -4,8 +4,10 @@ from __future__ import annotations
 
 import argparse
 import json
+import shutil
+import subprocess
 import sys
-from collections.abc import Callable, Sequence
+from collections.abc import Callable, Iterator, Sequence
 from dataclasses import asdict
 from pathlib import Path
 from typing import Any
@@ -22,7 +24,10 @@ from taskhier.domains.fourroom.run import run_episode
 from taskhier.domains.learning_domains import DOMAINS
 from taskhier.domains.soccer.gamecontroller.controller import MatchRules
 from taskhier.domains.soccer.gamecontroller.protocol import GameState
-from taskhier.domains.soccer.match import TEAMS, play_match
+from taskhier.domains.soccer.match import SQUADS, TEAMS, SquadTeam, Team, play_match
+from taskhier.domains.soccer.runswift import RunswiftTeam
+from taskhier.domains.soccer.runswift import build_hierarchy as build_runswift
+from taskhier.domains.soccer.runswift.team import robot_branch
 from taskhier.domains.soccer.runtime.processes import play_match_processes
 from taskhier.domains.soccer.sim.render import render
 from taskhier.domains.soccer.sim.world import World
@@ -43,7 +48,13 @@ from taskhier.viz.plots import plot_curves
 from taskhier.viz.terminal import print_tick
 
 #: Hierarchies that `taskhier graph NAME` can draw.
-GRAPHS: dict[str, Callable[[], Hierarchy]] = {"fourroom": build_house, "taxi": build_taxi}
+GRAPHS: dict[str, Callable[[], Hierarchy]] = {
+    "fourroom": build_house,
+    "taxi": build_taxi,
+    "runswift2010": build_runswift,
+}
+#: Every team `taskhier soccer` can field.
+TEAM_NAMES = sorted((*TEAMS, *SQUADS))
 
 
 def _cell(text: str) -> int:
@@ -153,7 +164,8 @@ def build_parser() -> argparse.ArgumentParser:
         "-o",
         type=Path,
         metavar="FILE",
-        help="write the DOT to FILE instead of standard output",
+        help="write the DOT to FILE instead of standard output (FILE.svg: render it to SVG "
+        "with Graphviz's dot, which must be installed)",
     )
     graph.set_defaults(handler=_run_graph)
 
@@ -190,12 +202,31 @@ def _add_soccer_command(commands: Any) -> None:
     soccer.add_argument("--seed", type=int, default=0, help="random seed (default: 0)")
     soccer.add_argument(
         "--team-a",
-        choices=sorted(TEAMS),
+        choices=TEAM_NAMES,
         default="simple",
-        help="team A, attacking +x (default: simple)",
+        help="team A, attacking +x (default: simple; runswift2010 is the paper's team)",
     )
     soccer.add_argument(
-        "--team-b", choices=sorted(TEAMS), default="simple", help="team B (default: simple)"
+        "--team-b", choices=TEAM_NAMES, default="simple", help="team B (default: simple)"
+    )
+    soccer.add_argument(
+        "--mode",
+        choices=("polling", "hierarchical"),
+        default="polling",
+        help="execution mode of the runswift2010 team's engine (default: polling)",
+    )
+    soccer.add_argument(
+        "--trace",
+        type=Path,
+        metavar="FILE",
+        help="write the runswift2010 team's execution trees (JSON Lines) for `taskhier tree`",
+    )
+    soccer.add_argument(
+        "--trace-every",
+        type=_positive,
+        default=10,
+        metavar="N",
+        help="with --trace: keep every N-th 10 ms tick (default: 10)",
     )
     soccer.add_argument(
         "--ready-seconds",
@@ -231,6 +262,37 @@ def _add_soccer_command(commands: Any) -> None:
     )
     soccer.add_argument("--json", action="store_true", help="print the result as one JSON object")
     soccer.set_defaults(handler=_run_soccer)
+
+    tree = commands.add_parser(
+        "tree",
+        help="print one robot's active execution tree at a moment (paper Fig. 7)",
+        description="Print the active execution tree of one robot of the runswift2010 team: "
+        "the branch from the game controller down to the leg motors, with ⊗ branches. Read "
+        "it from a trace written by `taskhier soccer --trace FILE`, or play a match live.",
+    )
+    tree.add_argument(
+        "file", type=Path, nargs="?", help="a trace from `taskhier soccer --trace` (else: live)"
+    )
+    tree.add_argument(
+        "--team", choices=sorted(SQUADS), default="runswift2010", help="the team (live)"
+    )
+    tree.add_argument("--robot", type=int, default=2, help="player number 1-3 (default: 2)")
+    tree.add_argument("--at", type=float, metavar="SECONDS", help="the match time to show")
+    tree.add_argument(
+        "--every",
+        type=_positive,
+        metavar="N",
+        help="instead of --at: show the tree every N ticks (of the trace, or live)",
+    )
+    tree.add_argument(
+        "--seconds", type=float, default=30.0, help="live: length of the match (default: 30)"
+    )
+    tree.add_argument("--seed", type=int, default=0, help="live: random seed (default: 0)")
+    tree.add_argument(
+        "--opponent", choices=TEAM_NAMES, default="simple", help="live: team B (default: simple)"
+    )
+    tree.add_argument("--json", action="store_true", help="print the tree(s) as JSON")
+    tree.set_defaults(handler=_run_tree)
 
 
 def _add_learning_commands(commands: Any) -> None:
@@ -403,11 +465,73 @@ def _run_fourroom(args: argparse.Namespace) -> int:
 
 def _run_graph(args: argparse.Namespace) -> int:
     text = hierarchy_to_dot(GRAPHS[args.name]())
-    if args.output:
-        args.output.write_text(text, encoding="utf-8")
-    else:
+    if args.output is None:
         sys.stdout.write(text)
+    elif args.output.suffix == ".svg":
+        dot = shutil.which("dot")
+        if dot is None:
+            raise ValueError("writing SVG needs Graphviz's `dot` on the PATH; write .dot instead")
+        subprocess.run([dot, "-Tsvg", "-o", str(args.output)], input=text, text=True, check=True)
+    else:
+        args.output.write_text(text, encoding="utf-8")
     return 0
+
+
+def _team(name: str, *, mode: str = "polling", trace: bool = False) -> Team:
+    """The team called `name`; runswift2010 built with an engine mode and tracing."""
+    if name not in SQUADS:
+        return TEAMS[name]
+    return SquadTeam(lambda number, attack: RunswiftTeam(number, attack, mode=mode, trace=trace))
+
+
+def _run_tree(args: argparse.Namespace) -> int:
+    if not 1 <= args.robot <= 3:
+        raise ValueError(f"--robot must be 1, 2 or 3, got {args.robot}")
+    if (args.at is None) == (args.every is None):
+        raise ValueError("give either --at SECONDS or --every N")
+    records = _tree_records(args)
+    console = Console()
+    shown = 0
+    for record in records:
+        branch = robot_branch(record, args.robot)
+        if args.json:
+            print(json.dumps(branch.to_json()))
+        else:
+            print_tick(branch, console)
+        shown += 1
+    if shown == 0:
+        raise ValueError(f"no execution tree at {args.at} s (the match or trace is shorter)")
+    return 0
+
+
+def _tree_records(args: argparse.Namespace) -> Iterator[TickRecord]:
+    """The trees to show: from a trace file, or from a live match."""
+    if args.file is not None:
+        if args.at is not None:
+            best = min(read_trace(args.file), key=lambda r: abs(r.time - args.at), default=None)
+            if best is not None and abs(best.time - args.at) <= 0.5:
+                yield best
+            return
+        yield from (r for i, r in enumerate(read_trace(args.file)) if i % args.every == 0)
+        return
+    kept: list[TickRecord] = []
+    teams: list[RunswiftTeam] = []
+
+    def make(number: int, attack: float) -> RunswiftTeam:
+        teams.append(RunswiftTeam(number, attack, trace=True))
+        return teams[-1]
+
+    def watch(world: World) -> None:
+        record = teams[0].engine.record()
+        if args.at is not None:
+            if abs(world.time - args.at) < 0.005:
+                kept.append(record)
+        elif record.tick % args.every == 0:
+            kept.append(record)
+
+    rules = MatchRules(halves=1, half_seconds=args.seconds, ready_seconds=10.0, set_seconds=2.0)
+    play_match(SquadTeam(make), _team(args.opponent), rules=rules, seed=args.seed, on_tick=watch)
+    yield from kept
 
 
 def _run_show(args: argparse.Namespace) -> int:
@@ -534,10 +658,19 @@ def _run_soccer(args: argparse.Namespace) -> int:
         set_seconds=args.set_seconds,
     )
     if args.processes:
+        for name in (args.team_a, args.team_b):
+            if name in SQUADS:
+                raise ValueError(
+                    f"{name} runs its three robots in one engine, in-process; "
+                    "--processes needs teams of independent robots (simple, stand)"
+                )
         return _run_soccer_processes(args, rules)
+    if args.trace is not None and not {args.team_a, args.team_b} & SQUADS.keys():
+        raise ValueError("--trace records a runswift2010 team's execution trees: field one")
     console = Console(stderr=True)
     total = rules.halves * rules.half_seconds
     record = args.record.open("w", encoding="utf-8") if args.record else None
+    trace = TraceWriter(args.trace) if args.trace is not None else None
     last: list[World] = []
     columns = (
         TextColumn("{task.description}"),
@@ -561,17 +694,33 @@ def _run_soccer(args: argparse.Namespace) -> int:
                         task, completed=played, score=f"A {score['A']} : {score['B']} B"
                     )
 
+            teams: list[RunswiftTeam] = []
+
+            def make(number: int, attack: float) -> RunswiftTeam:
+                teams.append(RunswiftTeam(number, attack, mode=args.mode, trace=trace is not None))
+                return teams[-1]
+
+            def squad(name: str) -> Team:
+                return SquadTeam(make) if name in SQUADS else TEAMS[name]
+
+            def tick(world: World) -> None:
+                show(world)
+                if trace is not None and teams and teams[0].engine.tick_no % args.trace_every == 0:
+                    trace.write(teams[0].engine.record())
+
             result = play_match(
-                TEAMS[args.team_a],
-                TEAMS[args.team_b],
+                squad(args.team_a),
+                squad(args.team_b),
                 rules=rules,
                 seed=args.seed,
                 record=record,
-                on_tick=show,
+                on_tick=tick,
             )
     finally:
         if record is not None:
             record.close()
+        if trace is not None:
+            trace.close()
     data = result.to_json()
     data.update(seed=args.seed, team_a=args.team_a, team_b=args.team_b)
     if args.picture is not None and last:
