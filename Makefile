@@ -19,8 +19,12 @@ run: $(STAMP)
 	$(BIN)/taskhier fourroom --start 0 5 --teleport 2 7 3 --every 2
 	@echo "== hierarchical: the same teleport leaves the running children locked in =="
 	$(BIN)/taskhier fourroom --start 0 5 --teleport 2 7 3 --mode hierarchical --max-steps 40 --every 20
-	@echo "== a short simulated SPL 2010 match, simple team against simple team =="
-	$(BIN)/taskhier soccer --half-seconds 30 --seed 1 --picture match.png
+	@echo "== a short SPL 2010 match (2 x 60 s): the rUNSWift hierarchy against the simple team =="
+	$(BIN)/taskhier soccer --team-a runswift2010 --team-b simple --half-seconds 60 \
+		--ready-seconds 10 --set-seconds 2 --seed 1 --picture match.png \
+		--trace match-trees.jsonl --trace-every 50
+	@echo "== robot 2's execution tree 30 s into the match, game controller to leg motors =="
+	$(BIN)/taskhier tree match-trees.jsonl --robot 2 --at 30
 
 lint: $(STAMP)
 	$(BIN)/ruff check src tests benchmarks
