@@ -36,6 +36,7 @@ from taskhier.core.hierarchy import Hierarchy
 from taskhier.core.module import Module
 from taskhier.domains.soccer.runswift.motion import (
     HEAD,
+    Leg,
     Motion,
     getup_module,
     hold,
@@ -204,10 +205,10 @@ class TimedState(NamedTuple):
 
 @dataclass
 class _LegChoice:
-    leg: str = "R"
+    leg: Leg = "R"
     circling: bool = False
 
-    def update(self, ball: Ball) -> str:
+    def update(self, ball: Ball) -> Leg:
         """The kicking foot follows the ball's side, with a dead band against dithering."""
         if ball.feet_y > LEG_SWITCH:
             self.leg = "L"
@@ -220,7 +221,7 @@ class StrikerState(NamedTuple):
     """``phase``: search, approach or kick (with ``leg``); ``localised`` for the ⊕ order."""
 
     phase: str
-    leg: str
+    leg: Leg
     localised: bool
 
 
@@ -257,13 +258,9 @@ def role_distance(ball: Ball) -> float:
     return math.inf if ball.estimate.age > BALL_FORGOTTEN else ball.distance
 
 
-def kick_ready(ball: Ball, leg: str, goal: float) -> bool:
+def kick_ready(ball: Ball, leg: Leg, goal: float) -> bool:
     """Whether the ball sits at ``leg``'s kick spot with the goal ahead."""
-    return (
-        ball.block != "lost"
-        and kickable(ball.feet_x, ball.feet_y, leg)  # type: ignore[arg-type]
-        and abs(goal) < KICK_AIM
-    )
+    return ball.block != "lost" and kickable(ball.feet_x, ball.feet_y, leg) and abs(goal) < KICK_AIM
 
 
 # --- the hierarchy ------------------------------------------------------------------------
@@ -355,7 +352,7 @@ def build_hierarchy(
         m.circling = near and abs(goal) > (CIRCLE_STOP if m.circling else CIRCLE_START)
         if m.circling:
             return BodyState("circle", *circle_command(b.distance, b.bearing, goal))
-        forward, left, turn = approach_command(b.feet_x, b.feet_y, leg, goal)  # type: ignore[arg-type]
+        forward, left, turn = approach_command(b.feet_x, b.feet_y, leg, goal)
         if b.distance < 0.3:
             return BodyState("align", forward, left, turn)
         return BodyState("slow" if b.distance < SLOW_NEAR else "straight", forward, left, turn)
@@ -624,7 +621,7 @@ def _walk_text(s: WalkTarget | BodyState) -> str:
     return f"forward={s.forward * 100:.1f} cm, left={s.left * 100:.1f} cm, turn={s.turn:.2f}"
 
 
-def _side(ball: Ball) -> str:
+def _side(ball: Ball) -> Leg:
     """The foot on the ball's side (for the approach's exit; the striker keeps its own)."""
     return "L" if ball.feet_y > 0.0 else "R"
 

@@ -86,8 +86,7 @@ class RunswiftTeam:
             self.sensors[robot.prefix + "perception"] = robot.perception
             self.sensors[robot.prefix + "attack"] = self.attack
             self.sensors[robot.prefix + "player"] = robot.player
-            self._placed(robot, GameState.INITIAL, kicking=True)
-        self.last_roles: dict[int, str | None] = dict.fromkeys(self.players)
+            self._placed(robot, kicking=True)
 
     # ----------------------------------------------------------------- geometry
     def _kickoff(self, player: int, kicking: bool) -> tuple[float, float, float]:
@@ -106,7 +105,8 @@ class RunswiftTeam:
             return data.kicking_team == team.colour
         return data.kicking_team == self.team_number
 
-    def _placed(self, robot: _Robot, state: GameState, *, kicking: bool) -> None:
+    def _placed(self, robot: _Robot, *, kicking: bool) -> None:
+        """The referee put the robot on its kick-off spot (start, and every SET)."""
         robot.perception.placed(self._kickoff(robot.player, kicking))
         robot.motion.reset()
 
@@ -125,7 +125,7 @@ class RunswiftTeam:
             penalised = robot.receiver.penalised(player)
             is_set = state is GameState.SET
             if is_set and not robot.was_set:
-                self._placed(robot, state, kicking=self._kicking(robot))
+                self._placed(robot, kicking=self._kicking(robot))
             elif robot.was_penalised and not penalised:
                 x, _, _ = self._kickoff(player, self._kicking(robot))
                 robot.perception.placed((x, _TOUCH_LINE_Y, RETURN_HEADING), spread=0.1)
