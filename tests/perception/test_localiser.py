@@ -182,3 +182,14 @@ def test_bad_parameters_are_refused() -> None:
         Localiser(LANDMARKS, BOUNDS, particles=1)
     with pytest.raises(ValueError, match="injection"):
         Localiser(LANDMARKS, BOUNDS, injection=2.0)
+
+
+def test_the_one_pass_estimate_equals_the_separate_properties() -> None:
+    for seed in range(3):
+        loc = Localiser(goal_post_landmarks(DEFAULT_FIELD), field_bounds(DEFAULT_FIELD), rng=seed)
+        loc.predict((0.05, 0.01, 0.2))
+        est = loc.estimate()
+        x, y, theta = loc.pose
+        assert (est.x, est.y, est.theta) == pytest.approx((x, y, theta), abs=1e-9)
+        assert est.spread == pytest.approx(loc.spread, abs=1e-9)
+        assert est.block == loc.block()

@@ -416,9 +416,24 @@ class Localiser:
         return "uncertain"
 
     def estimate(self) -> PoseEstimate:
-        """A snapshot of the pose, its spread and :meth:`block`."""
-        x, y, theta = self.pose
-        return PoseEstimate(x, y, theta, self.spread, self.block())
+        """A snapshot of the pose, its spread and :meth:`block`, in one pass over the
+        particles (the same values as :attr:`pose`, :attr:`spread` and :meth:`block`)."""
+        x, y, theta = self._moved()
+        w = self._w
+        sin, cos = float(w @ np.sin(theta)), float(w @ np.cos(theta))
+        mx, my = float(w @ x), float(w @ y)
+        spread = math.sqrt(max(0.0, float(w @ ((x - mx) ** 2 + (y - my) ** 2))))
+        heading_spread = math.sqrt(-2.0 * math.log(min(1.0, max(math.hypot(sin, cos), 1e-300))))
+        block: LocaliserBlock = "uncertain"
+        if spread > self.lost_spread:
+            block = "lost"
+        elif (
+            spread < self.confident_spread
+            and heading_spread < self.confident_heading
+            and self._quality >= self.reset_quality
+        ):
+            block = "localised"
+        return PoseEstimate(mx, my, math.atan2(sin, cos), spread, block)
 
     def __repr__(self) -> str:
         x, y, theta = self.pose
