@@ -3,7 +3,11 @@
 import socket
 import time
 
-from taskhier.domains.soccer.gamecontroller.broadcaster import GameControllerBroadcaster
+from taskhier.domains.soccer.gamecontroller.broadcaster import (
+    PACKET_PERIOD,
+    GameControllerBroadcaster,
+    packet_due,
+)
 from taskhier.domains.soccer.gamecontroller.controller import GameController, MatchRules
 from taskhier.domains.soccer.gamecontroller.protocol import (
     GameState,
@@ -68,7 +72,7 @@ def test_a_robot_follows_the_match_over_udp() -> None:
     with UdpGameStateListener(receiver, port=0) as robot:
         gc = GameController((5, 9), MatchRules(ready_seconds=1.0, set_seconds=1.0))
         with GameControllerBroadcaster(gc, port=robot.address[1], return_port=0) as gcb:
-            seen = []
+            seen: list[GameState] = []
             for tick in range(60):
                 now = tick / 10
                 if tick == 5:
@@ -83,3 +87,25 @@ def test_a_robot_follows_the_match_over_udp() -> None:
     assert seen == [GameState.INITIAL, GameState.READY, GameState.SET, GameState.PLAYING]
     assert receiver.rejected == {}
     assert receiver.age(5.9) is not None
+
+
+def test_each_packet_goes_to_every_target_port() -> None:
+    robots = [listener(), listener()]
+    gc = GameController((5, 9))
+    ports = [robot.getsockname()[1] for robot in robots]
+    with GameControllerBroadcaster(gc, port=ports, return_port=0) as gcb:
+        first = gcb.broadcast(0.0)
+        assert gcb.broadcast(0.2) is None
+        gc.start(0.3)
+        second = gcb.broadcast(0.3)
+        assert gcb.sent == 2
+    for robot in robots:
+        assert [robot.recv(256), robot.recv(256)] == [first, second]
+        robot.close()
+
+
+def test_the_periodic_packet_is_due_with_the_simulated_clocks_rounding() -> None:
+    assert packet_due(None, 0.0)
+    assert not packet_due(0.0, 0.49)
+    assert PACKET_PERIOD > 0.7 - 0.2, "0.7 - 0.2 falls just short of 0.5"
+    assert packet_due(0.2, 0.7), "a tick's rounding does not delay the packet by 10 ms"

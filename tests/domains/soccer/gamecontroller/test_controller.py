@@ -1,5 +1,7 @@
 """The state of play: READY → SET → PLAYING, goals, halves, penalties."""
 
+import json
+
 import pytest
 
 from taskhier.domains.soccer.gamecontroller.controller import GameController, MatchRules
@@ -97,3 +99,20 @@ def test_changes_are_flagged_for_immediate_broadcast() -> None:
     assert not gc.changed
     gc.penalise(5, 3, Penalty.PUSHING, 14.0)
     assert gc.changed
+
+
+def test_a_restored_snapshot_plays_on_exactly_like_the_original() -> None:
+    gc = playing()
+    gc.penalise(9, 2, Penalty.LEAVING_THE_FIELD, 13.0)
+    gc.penalise(5, 1, Penalty.MANUAL, 13.5)
+    gc.update(14.25)
+    copy = GameController((5, 9), RULES)
+    copy.restore(json.loads(json.dumps(gc.snapshot())))
+    assert copy.snapshot() == gc.snapshot()
+    assert encode(copy.data(15.0)) == encode(gc.data(15.0))
+    for now in (20.0, 43.0, 44.0, 80.0):
+        for controller in (gc, copy):
+            controller.update(now)
+        assert copy.snapshot() == gc.snapshot()
+    assert copy.state is GameState.INITIAL and copy.half == 2
+    assert copy.penalty_of(5, 1) is Penalty.NONE

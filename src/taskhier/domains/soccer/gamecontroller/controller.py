@@ -9,7 +9,9 @@ the state as changed, so that a broadcaster can send a packet at once.
 
 from __future__ import annotations
 
+from collections.abc import Mapping
 from dataclasses import dataclass, field
+from typing import Any
 
 from taskhier.domains.soccer.gamecontroller.protocol import (
     GameControlData,
@@ -158,6 +160,43 @@ class GameController:
         if self._team(team_number).penalties.pop(player, None) is not None:
             self.changed = True
             self.events.append((now, f"unpenalised {team_number}/{player}"))
+
+    # ----------------------------------------------------------------- copies
+    def snapshot(self) -> dict[str, Any]:
+        """The whole state of play except the events log, as JSON-safe data (floats survive
+        exactly), so that a copy in another process can follow this controller."""
+        return {
+            "state": int(self.state),
+            "half": self.half,
+            "kicking_team": self.kicking_team,
+            "secs_remaining": self.secs_remaining,
+            "packet_number": self.packet_number,
+            "changed": self.changed,
+            "entered": self._entered,
+            "clock": self._clock,
+            "teams": [
+                {
+                    "score": team.score,
+                    "penalties": [[p, int(x.kind), x.until] for p, x in team.penalties.items()],
+                }
+                for team in self.teams
+            ],
+        }
+
+    def restore(self, snapshot: Mapping[str, Any]) -> None:
+        """Take the state of play from `snapshot` (see `snapshot`); the teams and rules are
+        those this controller was made with."""
+        self.state = GameState(snapshot["state"])
+        self.half = snapshot["half"]
+        self.kicking_team = snapshot["kicking_team"]
+        self.secs_remaining = snapshot["secs_remaining"]
+        self.packet_number = snapshot["packet_number"]
+        self.changed = snapshot["changed"]
+        self._entered = snapshot["entered"]
+        self._clock = snapshot["clock"]
+        for team, data in zip(self.teams, snapshot["teams"], strict=True):
+            team.score = data["score"]
+            team.penalties = {p: _Penalty(Penalty(k), until) for p, k, until in data["penalties"]}
 
     # ----------------------------------------------------------------- views
     def score_text(self) -> str:
