@@ -3,8 +3,9 @@
 Plays full matches (simple team against simple team, and standing teams as the floor of the
 world alone) and reports the real-time factor, the engine cost per robot per 10 ms tick of the
 simple team's controller, and what happened (score, falls, get-ups, penalties). With
-`--processes` it also plays simple v simple with one process per robot (lockstep, pyzmq) and
-checks that its match log equals the in-process one.
+`--processes` it also plays simple v simple with one process per robot and the GameController
+in its own process broadcasting UDP (lockstep, pyzmq), checks that its match log equals the
+in-process one and counts the packets that crossed UDP.
 
 Usage: python benchmarks/soccer_realtime.py [--half-seconds 600] [--seeds 1] [--processes]
        [--json]
@@ -77,6 +78,8 @@ def main(argv: list[str] | None = None) -> int:
             "result": outcome.match.to_json(),
             "failures": len(outcome.failures),
             "log_identical_to_in_process": alone.getvalue() == apart.getvalue(),
+            "packets_broadcast": outcome.packets_broadcast,
+            "packets_received": outcome.packets_received,
         }
     if args.json:
         print(json.dumps(report))
@@ -95,10 +98,13 @@ def main(argv: list[str] | None = None) -> int:
             )
     if "processes" in report:
         p = report["processes"]
+        received = p["packets_received"].values()
         print(
             f"simple v simple, one process per robot: real-time factor "
             f"{p['result']['realtime_factor']:.1f}×, log identical to in-process: "
-            f"{p['log_identical_to_in_process']}, failures {p['failures']}"
+            f"{p['log_identical_to_in_process']}, failures {p['failures']}, "
+            f"GameController packets over UDP {p['packets_broadcast']} sent, "
+            f"{min(received, default=0)}–{max(received, default=0)} received per robot"
         )
     return 0
 

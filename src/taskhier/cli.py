@@ -28,7 +28,7 @@ from taskhier.domains.soccer.match import SQUADS, TEAMS, SquadTeam, Team, play_m
 from taskhier.domains.soccer.runswift import RunswiftTeam
 from taskhier.domains.soccer.runswift import build_hierarchy as build_runswift
 from taskhier.domains.soccer.runswift.team import robot_branch
-from taskhier.domains.soccer.runtime.processes import play_match_processes
+from taskhier.domains.soccer.runtime.processes import play_match_processes, udp_rows
 from taskhier.domains.soccer.sim.render import render
 from taskhier.domains.soccer.sim.world import World
 from taskhier.domains.taxi.hierarchy import build_taxi
@@ -243,7 +243,8 @@ def _add_soccer_command(commands: Any) -> None:
     soccer.add_argument(
         "--processes",
         action="store_true",
-        help="run each robot's controller in its own process (pyzmq, lockstep)",
+        help="run each robot's controller and the GameController in their own processes "
+        "(pyzmq lockstep; the GameController broadcasts real UDP to the robots)",
     )
     soccer.add_argument(
         "--realtime", action="store_true", help="with --processes: pace the match to wall time"
@@ -760,14 +761,8 @@ def _run_soccer_processes(args: argparse.Namespace, rules: MatchRules) -> int:
     finally:
         if record is not None:
             record.close()
-    data = outcome.match.to_json()
-    data.update(
-        seed=args.seed,
-        team_a=args.team_a,
-        team_b=args.team_b,
-        processes=True,
-        failures=[[f.robot, round(f.time, 2), f.reason] for f in outcome.failures],
-    )
+    data = outcome.to_json()
+    data.update(seed=args.seed, team_a=args.team_a, team_b=args.team_b, processes=True)
     if args.json:
         print(json.dumps(data))
         return 0
@@ -790,6 +785,8 @@ def _run_soccer_processes(args: argparse.Namespace, rules: MatchRules) -> int:
         "failed robot processes",
         ", ".join(f"{r} ({why} at {t} s)" for r, t, why in data["failures"]) or "none",
     )
+    for label, value in udp_rows(outcome):
+        table.add_row(label, value)
     Console().print(table)
     return 0
 

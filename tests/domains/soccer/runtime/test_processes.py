@@ -1,12 +1,20 @@
-"""Robot controllers in their own processes: identical matches, failures survived."""
+"""Robot controllers and the GameController in their own processes: identical matches,
+real UDP, robot failures survived, GameController failures reported, clean shutdowns."""
 
 import io
+import multiprocessing
+import time
 
 import pytest
 
 from taskhier.domains.soccer.gamecontroller.controller import MatchRules
 from taskhier.domains.soccer.match import TEAMS, play_match
-from taskhier.domains.soccer.runtime.processes import play_match_processes
+from taskhier.domains.soccer.runtime.gamecontroller_process import GameControllerError
+from taskhier.domains.soccer.runtime.processes import (
+    GAMECONTROLLER,
+    play_match_processes,
+    udp_rows,
+)
 from taskhier.domains.soccer.runtime.wire import (
     command_from_bytes,
     command_to_bytes,
@@ -17,6 +25,7 @@ from taskhier.domains.soccer.sim.interface import JointCommand
 from taskhier.domains.soccer.sim.world import World
 
 RULES = MatchRules(half_seconds=2.0, ready_seconds=1.0, set_seconds=0.5)
+ROBOTS = ["A1", "A2", "A3", "B1", "B2", "B3"]
 
 
 def test_frames_and_commands_cross_the_wire_exactly() -> None:
@@ -38,6 +47,17 @@ def test_the_multi_process_match_logs_exactly_what_the_in_process_one_logs() -> 
     assert result.failures == []
     assert alone.getvalue() == apart.getvalue()
     assert "FINISHED" in apart.getvalue()
+    # 2 Hz, plus one at once for each change of the game (each is a "game" line, but the
+    # first whistle, which is logged as an event)
+    sent, seconds = result.packets_broadcast, result.match.simulated_seconds
+    changes = apart.getvalue().count('"game"') + 1
+    assert 2 * seconds - 1 <= sent <= 2 * seconds + 1 + changes
+    assert result.packets_received == dict.fromkeys(ROBOTS, sent), "every packet over UDP"
+    assert list(result.alive) == ROBOTS, "every robot's return packets reached the GC"
+    data = result.to_json()["gamecontroller"]
+    assert data["packets_broadcast"] == sent and data["alive"] == ROBOTS
+    assert dict(udp_rows(result))["GameController packets broadcast"] == str(sent)
+    assert multiprocessing.active_children() == []
 
 
 @pytest.mark.parametrize("kind", ["die", "stall"])
@@ -59,3 +79,40 @@ def test_a_failed_robot_process_goes_limp_and_the_match_goes_on(kind: str) -> No
     assert "B2 went limp" in record.getvalue()
     assert "FINISHED: final whistle" in record.getvalue()
     assert result.match.falls >= 1
+
+
+def test_in_real_time_the_robots_play_on_the_packets_their_udp_sockets_received() -> None:
+    rules = MatchRules(halves=1, half_seconds=1.0, ready_seconds=0.5, set_seconds=0.3)
+    record = io.StringIO()
+    result = play_match_processes(
+        "simple", "simple", rules=rules, seed=1, realtime=True, record=record
+    )
+    assert "FINISHED: final whistle" in record.getvalue()
+    assert result.match.wall_seconds >= 0.9 * result.match.simulated_seconds
+    sent = result.packets_broadcast
+    assert sent >= 2 * result.match.simulated_seconds - 1
+    assert set(result.packets_received) == set(ROBOTS)
+    assert all(sent - 1 <= n <= sent for n in result.packets_received.values())
+
+
+def test_a_game_controller_process_that_dies_stops_the_match_with_a_clear_error() -> None:
+    started = time.monotonic()
+    with pytest.raises(GameControllerError, match=r"GameController process died .* 1\.50 s"):
+        play_match_processes("stand", "stand", rules=RULES, faults={GAMECONTROLLER: (1.5, "die")})
+    assert time.monotonic() - started < 30
+    assert multiprocessing.active_children() == []
+
+
+class Interrupted(io.StringIO):
+    """A match log whose writer is interrupted (Ctrl-C) after a few lines."""
+
+    def write(self, text: str) -> int:
+        if self.tell() > 200:
+            raise KeyboardInterrupt
+        return super().write(text)
+
+
+def test_an_interrupted_match_leaves_no_process_behind() -> None:
+    with pytest.raises(KeyboardInterrupt):
+        play_match_processes("stand", "stand", rules=RULES, record=Interrupted())
+    assert multiprocessing.active_children() == []

@@ -1,1 +1,2 @@
-"""Running a match across processes: one per robot controller, talking to the simulator."""
+"""Running a match across processes: the simulator as the server, the GameController
+broadcasting UDP, and one process per robot controller."""

@@ -1,17 +1,27 @@
-"""A match with every robot controller in its own process, in lockstep over pyzmq.
+"""A match across processes: the simulator, the GameController and one per robot controller.
 
-The simulator is the server: each tick it sends every robot process its sensor frame and
-waits for the joint command. A robot process that dies or does not answer within
-`stall_timeout` seconds is declared failed: its robot goes limp on the field, the match goes
-on, and the failure is reported. With the same seed the match log is identical to the
-in-process runtime's, since the frames and commands cross the wire exactly.
+The simulator is the server. Each tick it drives the GameController process (see
+`gamecontroller_process`), which broadcasts its packets over UDP to every robot process,
+then it sends every robot process its sensor frame over pyzmq and waits for the joint
+command. In lockstep a robot's controller gets the packets its frame carries: the bytes the
+GameController reports having broadcast, so the same seed gives the same match log as the
+in-process runtime. The robot still drains its UDP socket and counts what arrived. In real
+time the controller gets what its UDP socket received instead. Robots send "alive" return
+packets once a second.
+
+A robot process that dies or does not answer within `stall_timeout` seconds is declared
+failed: its robot goes limp on the field, the match goes on, and the failure is reported. If
+the GameController process fails, the match cannot go on and `GameControllerError` says so.
 """
 
 from __future__ import annotations
 
+import contextlib
+import dataclasses
+import json
 import math
 import multiprocessing
-import os
+import socket
 import time
 from collections.abc import Mapping
 from dataclasses import dataclass, field
@@ -20,7 +30,19 @@ from typing import IO, Any
 import zmq
 
 from taskhier.domains.soccer.gamecontroller.controller import MatchRules
+from taskhier.domains.soccer.gamecontroller.protocol import ReturnData, ReturnMessage
+from taskhier.domains.soccer.gamecontroller.receiver import send_return
 from taskhier.domains.soccer.match import TEAMS, MatchResult, run_match
+from taskhier.domains.soccer.runtime.child import (
+    connect_to_parent,
+    inject,
+    interrupts_left_to_parent,
+    receive,
+)
+from taskhier.domains.soccer.runtime.gamecontroller_process import (
+    LOOPBACK,
+    RemoteGameController,
+)
 from taskhier.domains.soccer.runtime.wire import (
     command_from_bytes,
     command_to_bytes,
@@ -32,6 +54,12 @@ from taskhier.domains.soccer.sim.world import World
 
 STOP = b"stop"
 HELLO = b"hello"
+BYE = b"bye"
+#: The key of `faults` that injects a failure into the GameController process.
+GAMECONTROLLER = "gamecontroller"
+TEAM_NUMBERS = (1, 2)
+#: How long (s) the simulator waits for the robots' final reports at the end.
+REPORT_TIMEOUT = 2.0
 
 
 @dataclass(frozen=True)
@@ -45,10 +73,45 @@ class Failure:
 
 @dataclass(frozen=True)
 class ProcessMatchResult:
-    """The match, and the robot processes that failed during it."""
+    """The match, the robot processes that failed during it, and what crossed UDP: the
+    packets the GameController process broadcast, those each robot process received, and
+    the robots whose return packets reached the GameController."""
 
     match: MatchResult
     failures: list[Failure] = field(default_factory=list)
+    packets_broadcast: int = 0
+    packets_received: dict[str, int] = field(default_factory=dict)
+    alive: tuple[str, ...] = ()
+
+    def to_json(self) -> dict[str, Any]:
+        data = self.match.to_json()
+        data["failures"] = [[f.robot, round(f.time, 2), f.reason] for f in self.failures]
+        data["gamecontroller"] = {
+            "packets_broadcast": self.packets_broadcast,
+            "packets_received": dict(sorted(self.packets_received.items())),
+            "alive": list(self.alive),
+        }
+        return data
+
+
+def udp_rows(result: ProcessMatchResult) -> list[tuple[str, str]]:
+    """Table rows (label, value) saying what crossed UDP, for the command line."""
+    received = ", ".join(f"{n} {c}" for n, c in sorted(result.packets_received.items()))
+    return [
+        ("GameController packets broadcast", str(result.packets_broadcast)),
+        ("packets received over UDP", received or "none"),
+        ("robots heard alive", ", ".join(result.alive) or "none"),
+    ]
+
+
+def _drain(radio: socket.socket) -> tuple[bytes, ...]:
+    """Every datagram waiting on the non-blocking socket."""
+    packets = []
+    while True:
+        try:
+            packets.append(radio.recv(2048))
+        except OSError:  # nothing more waiting, or an ICMP error: UDP may lose packets
+            return tuple(packets)
 
 
 def robot_process(
@@ -59,30 +122,58 @@ def robot_process(
     attack: float,
     player: int,
     fault: tuple[float, str] | None,
+    return_address: tuple[str, int],
+    realtime: bool,
 ) -> None:
     """A robot's controller process: answer each sensor frame with a joint command.
 
-    `fault` is an injected failure: at that simulated time the process exits abruptly
-    ("die") or stops answering ("stall")."""
+    It listens for GameController packets on a UDP port of its own (announced in its hello)
+    and sends "alive" to `return_address` once a simulated second. With `realtime` the
+    controller gets the packets its socket received, else those its frame carries.
+    `fault`: see `child.inject`."""
     context = zmq.Context()
-    sock = context.socket(zmq.DEALER)
-    sock.setsockopt(zmq.IDENTITY, name.encode())
-    sock.setsockopt(zmq.LINGER, 0)
-    sock.connect(endpoint)
+    sock = connect_to_parent(context, zmq.DEALER, endpoint, identity=name.encode())
+    radio = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
+    radio.bind((LOOPBACK, 0))
+    radio.setblocking(False)
     controller = TEAMS[team](team_number, attack, player)
-    sock.send(HELLO)
-    while True:
-        message = sock.recv()
-        if message == STOP:
-            break
-        frame = frame_from_bytes(message)
-        if fault is not None and frame.time >= fault[0]:
-            if fault[1] == "die":
-                os._exit(3)
-            time.sleep(3600)
+    alive = ReturnData(version=1, team=team_number, player=player, message=ReturnMessage.ALIVE)
+    received = 0
+    last_alive = -1
+    sock.send_multipart([HELLO, str(radio.getsockname()[1]).encode()])
+    while (message := receive(sock)) is not None and message[0] != STOP:
+        frame = frame_from_bytes(message[0])
+        inject(fault, frame.time)
+        packets = _drain(radio)
+        received += len(packets)
+        if realtime:
+            frame = dataclasses.replace(frame, game_packets=packets)
+        if int(frame.time) != last_alive:
+            last_alive = int(frame.time)
+            with contextlib.suppress(OSError):  # UDP is best effort, as on a real field
+                send_return(alive, *return_address, sock=radio)
         sock.send(command_to_bytes(controller.act(frame)))
+    if message is not None:
+        received += len(_drain(radio))
+        sock.send_multipart([BYE, json.dumps({"udp_received": received}).encode()])
+    radio.close()
     sock.close()
     context.term()
+
+
+def _final_reports(router: zmq.Socket[bytes], live: set[str]) -> dict[str, int]:
+    """Stop the robot processes still playing; the packets each received over UDP."""
+    for name in sorted(live):
+        router.send_multipart([name.encode(), STOP])
+    received: dict[str, int] = {}
+    deadline = time.monotonic() + REPORT_TIMEOUT
+    while len(received) < len(live) and (left := deadline - time.monotonic()) > 0:
+        if router.poll(max(1, int(left * 1000))):
+            ident, *parts = router.recv_multipart()
+            name = ident.decode()
+            if name in live and len(parts) == 2 and parts[0] == BYE:
+                received[name] = int(json.loads(parts[1])["udp_received"])
+    return received
 
 
 def play_match_processes(
@@ -95,52 +186,73 @@ def play_match_processes(
     realtime: bool = False,
     stall_timeout: float = 2.0,
     startup_timeout: float = 60.0,
+    gamecontroller_timeout: float = 5.0,
     faults: Mapping[str, tuple[float, str]] | None = None,
 ) -> ProcessMatchResult:
-    """Play a match with six robot processes (teams by name, see `match.TEAMS`).
+    """Play a match with a GameController process and six robot processes (teams by name,
+    see `match.TEAMS`).
 
     In lockstep (the default) the world waits for every answer; with `realtime` each tick
     also waits for its wall-clock time, so a match lasts as long as a real one. `faults`
-    maps robot names to (simulated time, "die" | "stall") for fault injection."""
+    maps robot names, or `GAMECONTROLLER`, to (simulated time, "die" | "stall") for fault
+    injection. Raises `GameControllerError` if the GameController process dies or does not
+    answer for `gamecontroller_timeout` seconds."""
     for team in (team_a, team_b):
         if team not in TEAMS:
             raise ValueError(f"unknown team {team!r} (known: {', '.join(sorted(TEAMS))})")
-    world = World(seed=seed, rules=rules)
+    faults = faults or {}
+    rules = rules or MatchRules()
     context = zmq.Context()
     router = context.socket(zmq.ROUTER)
     router.setsockopt(zmq.LINGER, 0)
-    port = router.bind_to_random_port("tcp://127.0.0.1")
-    endpoint = f"tcp://127.0.0.1:{port}"
+    port = router.bind_to_random_port(f"tcp://{LOOPBACK}")
+    endpoint = f"tcp://{LOOPBACK}:{port}"
     spawn = multiprocessing.get_context("spawn")
     processes: dict[str, Any] = {}
-    for robot in world.robots.values():
-        team, attack = (team_a, 0.0) if robot.team == "A" else (team_b, math.pi)
-        args = (
-            endpoint,
-            robot.name,
-            team,
-            robot.team_number,
-            attack,
-            robot.player,
-            (faults or {}).get(robot.name),
-        )
-        processes[robot.name] = spawn.Process(target=robot_process, args=args, daemon=True)
-    for process in processes.values():
-        process.start()
-    poller = zmq.Poller()
-    poller.register(router, zmq.POLLIN)
     failures: list[Failure] = []
     live: set[str] = set()
+    gc: RemoteGameController | None = None
     try:
+        gc = RemoteGameController(
+            TEAM_NUMBERS,
+            rules,
+            timeout=gamecontroller_timeout,
+            startup_timeout=startup_timeout,
+            fault=faults.get(GAMECONTROLLER),
+            context=context,
+        )
+        world = World(seed=seed, rules=rules, team_numbers=TEAM_NUMBERS, game_controller=gc)
+        for robot in world.robots.values():
+            team, attack = (team_a, 0.0) if robot.team == "A" else (team_b, math.pi)
+            args = (
+                endpoint,
+                robot.name,
+                team,
+                robot.team_number,
+                attack,
+                robot.player,
+                faults.get(robot.name),
+                gc.return_address,
+                realtime,
+            )
+            process = spawn.Process(target=robot_process, args=args, daemon=True)
+            with interrupts_left_to_parent():
+                process.start()
+            processes[robot.name] = process
+        poller = zmq.Poller()
+        poller.register(router, zmq.POLLIN)
+        ports: dict[str, int] = {}
         deadline = time.monotonic() + startup_timeout
         while len(live) < len(processes) and time.monotonic() < deadline:
             if poller.poll(100):
-                ident, message = router.recv_multipart()
-                if message == HELLO:
+                ident, *parts = router.recv_multipart()
+                if len(parts) == 2 and parts[0] == HELLO:
                     live.add(ident.decode())
+                    ports[ident.decode()] = int(parts[1])
         for name in sorted(set(processes) - live):
             failures.append(Failure(name, 0.0, "did not start"))
             world.go_limp(name, "its process did not start")
+        gc.set_targets([ports[name] for name in sorted(live)])
 
         started = time.monotonic()
 
@@ -157,10 +269,10 @@ def play_match_processes(
                     if time.monotonic() >= until:
                         break
                     continue
-                ident, message = router.recv_multipart()
+                ident, *parts = router.recv_multipart()
                 name = ident.decode()
-                if name in live:
-                    commands[name] = command_from_bytes(message)
+                if name in live and len(parts) == 1:
+                    commands[name] = command_from_bytes(parts[0])
             for name in sorted(live - set(commands)):
                 reason = "died" if not processes[name].is_alive() else "stalled"
                 failures.append(Failure(name, world.time, reason))
@@ -170,13 +282,24 @@ def play_match_processes(
             return commands
 
         result = run_match(world, decide, record=record)
+        stats = gc.stop()
     finally:
-        for name in live:
-            router.send_multipart([name.encode(), STOP])
-        for process in processes.values():
-            process.join(timeout=5)
+        received = _final_reports(router, live)
+        if gc is not None:
+            gc.close()
+        for name, process in processes.items():
+            if name in live:
+                process.join(timeout=REPORT_TIMEOUT)
             if process.is_alive():
                 process.terminate()
+            process.join()
         router.close()
         context.term()
-    return ProcessMatchResult(result, failures)
+    names = {(r.team_number, r.player): r.name for r in world.robots.values()}
+    return ProcessMatchResult(
+        result,
+        failures,
+        packets_broadcast=stats["sent"],
+        packets_received=received,
+        alive=tuple(names[t, p] for t, p in stats["alive"] if (t, p) in names),
+    )

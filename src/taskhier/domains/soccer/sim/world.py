@@ -4,7 +4,9 @@ Each `step(commands)` applies every robot's joint targets, moves the bodies (onl
 their legs), resolves robot–robot contacts (hard ones make robots fall), rolls the ball
 against posts, bodies and feet (a swinging foot is what kicks it), applies the rules (goals,
 ball out, robots leaving the field are penalised for 30 s) and returns each robot's sensor
-frame. GameController packets travel through the real encoder at 2 Hz and on every change.
+frame. GameController packets travel through the real encoder at 2 Hz and on every change;
+with a `RemoteGameController` the GameController runs in its own process and the frames
+carry the bytes it broadcast.
 
 Simplifications, by design: the teams keep their ends for both halves; when the game enters
 SET the referee puts every robot on its kick-off position (as a referee would move robots
@@ -17,9 +19,11 @@ from __future__ import annotations
 import math
 from collections.abc import Mapping
 from dataclasses import dataclass, field
+from typing import TYPE_CHECKING
 
 import numpy as np
 
+from taskhier.domains.soccer.gamecontroller.broadcaster import PACKET_PERIOD, packet_due
 from taskhier.domains.soccer.gamecontroller.controller import GameController, MatchRules
 from taskhier.domains.soccer.gamecontroller.protocol import GameState, Penalty, encode
 from taskhier.domains.soccer.sim.ball import Ball, Obstacle
@@ -30,10 +34,12 @@ from taskhier.domains.soccer.sim.interface import TICK, JointCommand, SensorFram
 from taskhier.domains.soccer.sim.joints import JointState
 from taskhier.domains.soccer.sim.vision import Sighting, Vision, WorldObject
 
+if TYPE_CHECKING:
+    from taskhier.domains.soccer.runtime.gamecontroller_process import RemoteGameController
+
 ROBOT_RADIUS = 0.1
 FOOT_RADIUS = 0.04
 ROBOT_HEIGHT = 0.58
-PACKET_PERIOD = 0.5
 #: Kick-off places of team A (attacking +x); team B's are mirrored. The kicking team's second
 #: player stands nearer the centre.
 KICKOFF = ((-2.7, 0.0), (-0.6, 0.0), (-1.2, -1.0))
@@ -73,7 +79,8 @@ class MatchStats:
 
 class World:
     """A deterministic SPL 2010 match between teams "A" (`team_numbers[0]`, attacking +x)
-    and "B"."""
+    and "B". `game_controller` replaces the in-process GameController by one in its own
+    process (made for the same teams and rules)."""
 
     def __init__(
         self,
@@ -83,11 +90,18 @@ class World:
         team_numbers: tuple[int, int] = (1, 2),
         packet_version: int = 7,
         geometry: FieldGeometry = DEFAULT_FIELD,
+        game_controller: RemoteGameController | None = None,
     ) -> None:
         self.rules = rules or MatchRules()
         self.field = geometry
         self.team_numbers = {"A": team_numbers[0], "B": team_numbers[1]}
-        self.gc = GameController(team_numbers, self.rules, version=packet_version)
+        if game_controller is not None and (
+            game_controller.rules != self.rules or game_controller.team_numbers != team_numbers
+        ):
+            raise ValueError("the GameController must be made for this match's teams and rules")
+        self.gc = game_controller or GameController(
+            team_numbers, self.rules, version=packet_version
+        )
         self.ball = Ball()
         self.ball.place(*geometry.kickoff_spot())
         self.time = 0.0
@@ -308,12 +322,14 @@ class World:
             robot.was_fallen = fallen
 
     def _packets(self, now: float) -> tuple[bytes, ...]:
-        due = self._last_packet is None or now - self._last_packet >= PACKET_PERIOD - 1e-9
-        if not (due or self.gc.changed):
+        gc = self.gc
+        if not isinstance(gc, GameController):
+            return gc.packets(now)
+        if not (packet_due(self._last_packet, now, PACKET_PERIOD) or gc.changed):
             return ()
         self._last_packet = now
-        self.gc.changed = False
-        return (encode(self.gc.data(now)),)
+        gc.changed = False
+        return (encode(gc.data(now)),)
 
     def _frame(
         self,
