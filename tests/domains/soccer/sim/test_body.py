@@ -482,3 +482,12 @@ def test_two_identical_runs_are_identical() -> None:
         return out
 
     assert run() == run()
+
+
+def test_sliding_moves_the_robot_and_its_centre_of_pressure_together() -> None:
+    body = RobotBody(0.5, -0.2, 0.3)
+    before = (body.x - body.cop_x, body.y - body.cop_y)
+    body.slide(0.04, -0.03)
+    assert (body.x, body.y) == pytest.approx((0.54, -0.23))
+    assert (body.x - body.cop_x, body.y - body.cop_y) == pytest.approx(before)
+    assert body.fallen is None

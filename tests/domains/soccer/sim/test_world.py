@@ -6,6 +6,8 @@ import pytest
 
 from taskhier.domains.soccer.gamecontroller import GameState, GameStateReceiver, Penalty
 from taskhier.domains.soccer.gamecontroller.controller import MatchRules
+from taskhier.domains.soccer.sim.gait import Walk
+from taskhier.domains.soccer.sim.interface import TICK, JointCommand
 from taskhier.domains.soccer.sim.world import World
 
 RULES = MatchRules(half_seconds=60.0, ready_seconds=1.0, set_seconds=0.5)
@@ -75,9 +77,34 @@ def test_a_hard_collision_makes_robots_fall() -> None:
     a.body.place(0.0, 0.0, 0.0)
     b.body.place(0.15, 0.0, math.pi)
     a.pose, b.pose = (0.0, 0.0, 0.0), (0.15, 0.0, math.pi)
-    a.velocity, b.velocity = (0.6, 0.0), (-0.6, 0.0)
+    a.walking_velocity, b.walking_velocity = (0.13, 0.0), (-0.13, 0.0)
     world._collide_robots()
     assert a.body.fallen is not None and b.body.fallen is not None
+
+
+def test_walking_into_a_standing_robot_does_not_fell_either() -> None:
+    world = playing_world()
+    a, b = world.robots["A2"], world.robots["B2"]
+    a.body.place(0.0, 0.0, 0.0)
+    b.body.place(0.15, 0.0, math.pi)
+    a.pose, b.pose = (0.0, 0.0, 0.0), (0.15, 0.0, math.pi)
+    a.walking_velocity = (0.13, 0.0)
+    world._collide_robots()
+    assert a.body.fallen is None and b.body.fallen is None
+
+
+def test_the_pelvis_rock_of_two_robots_walking_on_the_spot_side_by_side_fells_neither() -> None:
+    world = playing_world()
+    a, b = world.robots["A2"], world.robots["B2"]
+    for robot, y in ((a, 0.0), (b, 0.2)):
+        robot.body.place(0.0, y, 0.0)
+        robot.pose = (0.0, y, 0.0)
+    walks = {"A2": Walk(), "B2": Walk()}
+    for _ in range(19):  # B starts half a step earlier, so they rock towards each other
+        world.step({"B2": JointCommand(walks["B2"].tick(TICK, 0.0, 0.0, 0.01))})
+    for _ in range(600):
+        world.step({name: JointCommand(w.tick(TICK, 0.0, 0.0, 0.01)) for name, w in walks.items()})
+    assert a.body.fallen is None and b.body.fallen is None
 
 
 def test_robots_standing_in_contact_do_not_keep_falling() -> None:

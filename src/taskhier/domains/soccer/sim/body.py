@@ -129,7 +129,10 @@ FALL_TIME: Final = 0.5
 PUSH_FALL_FORCE: Final = 25.0
 #: COP velocity kick (m/s) of a push just below :data:`PUSH_FALL_FORCE`, scaled linearly.
 PUSH_KICK: Final = 0.25
-COLLIDE_FALL_SPEED: Final = 0.4
+#: Closing speed (m/s, of the bodies' walking motion) from which a collision fells a robot:
+#: two robots meeting head-on at full walking speed (0.13 m/s each) fall, one walking into
+#: a standing robot does not.
+COLLIDE_FALL_SPEED: Final = 0.22
 #: COP velocity kick per m/s of collision speed below :data:`COLLIDE_FALL_SPEED`.
 COLLIDE_KICK: Final = 0.5
 GETUP_TOLERANCE: Final = 0.15
@@ -411,6 +414,14 @@ class RobotBody:
         self.fallen = None
         self.fall_cause = None
         self._reset_sway()
+
+    def slide(self, dx: float, dy: float) -> None:
+        """Move the whole standing robot by ``(dx, dy)`` on the carpet, its centre of pressure
+        with it (a contact pushing it aside, not a push that unbalances it)."""
+        self.x += dx
+        self.y += dy
+        self.cop_x += dx
+        self.cop_y += dy
 
     def fall(self, side: FallSide, cause: str = "forced") -> None:
         """Knock the robot over to ``side`` at once (no effect if it is already down)."""

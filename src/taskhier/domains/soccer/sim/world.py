@@ -27,7 +27,7 @@ from taskhier.domains.soccer.gamecontroller.broadcaster import PACKET_PERIOD, pa
 from taskhier.domains.soccer.gamecontroller.controller import GameController, MatchRules
 from taskhier.domains.soccer.gamecontroller.protocol import GameState, Penalty, encode
 from taskhier.domains.soccer.sim.ball import Ball, Obstacle
-from taskhier.domains.soccer.sim.body import RobotBody
+from taskhier.domains.soccer.sim.body import STEP_CYCLE, RobotBody
 from taskhier.domains.soccer.sim.field import DEFAULT_FIELD, BallEvent, FieldGeometry
 from taskhier.domains.soccer.sim.gait import stand_pose
 from taskhier.domains.soccer.sim.interface import TICK, JointCommand, SensorFrame
@@ -38,6 +38,8 @@ if TYPE_CHECKING:
     from taskhier.domains.soccer.runtime.gamecontroller_process import RemoteGameController
 
 ROBOT_RADIUS = 0.1
+#: Weight of each tick's velocity in the walking velocity (an average over about one step).
+WALKING_GAIN = TICK / STEP_CYCLE
 FOOT_RADIUS = 0.04
 ROBOT_HEIGHT = 0.58
 #: Kick-off places of team A (attacking +x); team B's are mirrored. The kicking team's second
@@ -61,6 +63,9 @@ class SimRobot:
     limp: bool = False
     pose: tuple[float, float, float] = (0.0, 0.0, 0.0)
     velocity: tuple[float, float] = (0.0, 0.0)
+    #: The velocity averaged over about one step: the body's walking motion without the
+    #: pelvis's side-to-side rock, which is what two robots bump with.
+    walking_velocity: tuple[float, float] = (0.0, 0.0)
     feet: dict[str, tuple[float, float, float, float]] = field(default_factory=dict)
     was_fallen: bool = False
 
@@ -148,7 +153,7 @@ class World:
         robot.body.place(x, y, theta)
         robot.joints.set(stand_pose())
         robot.pose = (x, y, theta)
-        robot.velocity = (0.0, 0.0)
+        robot.velocity = robot.walking_velocity = (0.0, 0.0)
         robot.feet = {}
         robot.was_fallen = False
 
@@ -203,7 +208,10 @@ class World:
         after = (body.x, body.y, body.theta)
         robot.pose = after
         dx, dy = after[0] - before[0], after[1] - before[1]
-        robot.velocity = (dx / TICK, dy / TICK)
+        vx, vy = dx / TICK, dy / TICK
+        robot.velocity = (vx, vy)
+        wx, wy = robot.walking_velocity
+        robot.walking_velocity = (wx + WALKING_GAIN * (vx - wx), wy + WALKING_GAIN * (vy - wy))
         feet = {}
         for leg in ("L", "R"):
             fx, fy, _ = body.foot_pose(leg)
@@ -233,9 +241,8 @@ class World:
                 touching.add((a.name, b.name))
                 nx, ny = (dx / distance, dy / distance) if distance > 1e-9 else (1.0, 0.0)
                 if (a.name, b.name) not in self._touching:
-                    closing = (a.velocity[0] - b.velocity[0]) * nx + (
-                        a.velocity[1] - b.velocity[1]
-                    ) * ny
+                    (avx, avy), (bvx, bvy) = a.walking_velocity, b.walking_velocity
+                    closing = (avx - bvx) * nx + (avy - bvy) * ny
                     for robot, direction in ((a, math.atan2(ny, nx)), (b, math.atan2(-ny, -nx))):
                         if robot.body.fallen is None and closing > 0:
                             robot.body.collide(closing, direction)
@@ -246,10 +253,9 @@ class World:
 
     @staticmethod
     def _shift(robot: SimRobot, dx: float, dy: float) -> None:
-        """Push a standing robot aside (contact), keeping its joints and gait."""
+        """Push a standing robot aside (contact), keeping its joints, gait and balance."""
         body = robot.body
-        body.x += dx
-        body.y += dy
+        body.slide(dx, dy)
         robot.pose = (body.x, body.y, body.theta)
 
     def _obstacles(self) -> list[Obstacle]:
