@@ -3,7 +3,6 @@ after a fall, stopping when penalised, and polling against hierarchical executio
 
 from __future__ import annotations
 
-import math
 from collections.abc import Callable
 from dataclasses import dataclass, field
 
@@ -117,11 +116,17 @@ def test_a_robot_penalised_by_the_game_controller_stops() -> None:
         if abs(world.time - 6.0) < 0.005:
             world.gc.penalise(world.team_numbers["A"], 2, Penalty.MANUAL, world.time)
 
-    seen = watch(event=penalise)
-    later = [(t, a, xy) for t, a, xy, _ in seen.notes if t > 7.5]
-    assert later and all(a == "StandStill" for _, a, _ in later)
-    x0, y0 = later[0][2]
-    assert all(math.hypot(x - x0, y - y0) < 0.03 for _, _, (x, y) in later)
+    standing: list[tuple[float, bool]] = []
+
+    def penalise_and_watch(world: World, team: RunswiftTeam) -> None:
+        penalise(world, team)
+        standing.append((world.time, team.robots[2].motion.gait.standing))
+
+    seen = watch(event=penalise_and_watch)
+    later = [a for t, a, _, _ in seen.notes if t > 7.5]
+    assert later and all(a == "StandStill" for a in later)
+    assert all(still for t, still in standing if t > 7.5), "its walk has come to a stand"
+    assert not all(still for t, still in standing if 4.5 < t < 6.0), "it was walking before"
 
 
 def test_hierarchically_a_fall_ends_the_role_through_its_exit_and_the_robot_gets_up() -> None:

@@ -45,13 +45,23 @@ from taskhier.domains.soccer.runswift.motion import (
     still,
     walk_module,
 )
-from taskhier.domains.soccer.runswift.perception import Ball, ball_tracker, localiser
+from taskhier.domains.soccer.runswift.perception import (
+    Ball,
+    Obstacle,
+    ball_tracker,
+    localiser,
+    obstacles,
+)
 from taskhier.domains.soccer.sim.field import DEFAULT_FIELD
 from taskhier.domains.soccer.sim.gait import MAX_FORWARD, MAX_LEFT, MAX_TURN
 from taskhier.domains.soccer.teams.simple import (
+    AVOID_CLEAR,
+    AVOID_DISTANCE,
     HEAD_CENTRE,
     LEG_SWITCH,
     approach_command,
+    avoid_command,
+    blocked,
     circle_command,
     head_targets,
     kickable,
@@ -80,13 +90,16 @@ PLAYER_SENSORS: Final = (
 #: The striker kicks when the opponent goal is within this bearing (rad).
 KICK_AIM: Final = 0.35
 #: An approach is repeated (after localising) every so many seconds.
-APPROACH_TIME: Final = 4.0
+APPROACH_TIME: Final = 8.0
 LOCALISE_MIN: Final = 0.7
 LOCALISE_MAX: Final = 2.0
 CIRCLE_START: Final = 0.6
 CIRCLE_STOP: Final = 0.25
 CIRCLE_NEAR: Final = 0.45
 SLOW_NEAR: Final = 0.8
+#: Within this distance of the ball (m) the striker contests it instead of stepping round
+#: the robots there.
+CONTEST: Final = 0.6
 SEARCH_TURN: Final = 0.3
 #: The goalie leaves its line for a ball nearer its goal than INTERCEPT (m), and goes back
 #: when the ball is farther than RETREAT.
@@ -207,6 +220,7 @@ class TimedState(NamedTuple):
 class _LegChoice:
     leg: Leg = "R"
     circling: bool = False
+    avoiding: bool = False
 
     def update(self, ball: Ball) -> Leg:
         """The kicking foot follows the ball's side, with a dead band against dithering."""
@@ -276,6 +290,7 @@ def build_hierarchy(
     ``thresholds`` are Algorithm 1's T1 and T2 (m); zeros remove its hysteresis."""
     ball = ball_tracker()
     pose = localiser()
+    robots = obstacles()
     walk = walk_module()
 
     def timed(limit: float, early: Any = None) -> dict[str, Any]:
@@ -326,10 +341,17 @@ def build_hierarchy(
     )
 
     # WalkTo: a field pose, from the localiser (READY, the supporter, the goalie's patrol).
+    def walk_to_observe(
+        target: tuple[float, float, float], p: PoseEstimate, near: Obstacle
+    ) -> WalkTarget:
+        if near is not None and blocked(near):
+            return WalkTarget(*avoid_command(near), False)
+        return WalkTarget(*walk_to_command(p, target))
+
     walk_to = Module(
         "WalkTo",
-        inputs=("@target", pose),
-        observe=lambda target, p: WalkTarget(*walk_to_command(p, target)),
+        inputs=("@target", pose, robots),
+        observe=walk_to_observe,
         partition=lambda s: s.arrived,
         actions=(
             Invoke(
@@ -341,15 +363,22 @@ def build_hierarchy(
             ),
         ),
         period=BEHAVIOUR_PERIOD,
-        doc="walk to a field position and heading",
+        doc="walk to a field position and heading, stepping round robots in the way",
     )
 
     # Body: the approach's walk types, parameters set by state.
-    def body_observe(m: _LegChoice, b: Ball, p: PoseEstimate, attack: float) -> BodyState:
+    def body_observe(
+        m: _LegChoice, b: Ball, p: PoseEstimate, attack: float, near: Obstacle
+    ) -> BodyState:
         leg = m.update(b)
+        m.avoiding = b.distance > CONTEST and blocked(
+            near, AVOID_CLEAR if m.avoiding else AVOID_DISTANCE
+        )
+        if m.avoiding and near is not None:
+            return BodyState("avoid", *avoid_command(near))
         goal = goal_bearing(p, attack)
-        near = b.distance < CIRCLE_NEAR + (0.25 if m.circling else 0.0)
-        m.circling = near and abs(goal) > (CIRCLE_STOP if m.circling else CIRCLE_START)
+        close = b.distance < CIRCLE_NEAR + (0.25 if m.circling else 0.0)
+        m.circling = close and abs(goal) > (CIRCLE_STOP if m.circling else CIRCLE_START)
         if m.circling:
             return BodyState("circle", *circle_command(b.distance, b.bearing, goal))
         forward, left, turn = approach_command(b.feet_x, b.feet_y, leg, goal)
@@ -370,19 +399,21 @@ def build_hierarchy(
 
     walk_types = {
         "straight": walk_type("straight", 1.0),
-        "slow": walk_type("slow", 0.7),
+        "slow": walk_type("slow", 0.85),
         "circle": walk_type("circle", 1.0),
         "align": walk_type("align", 1.0),
+        "avoid": walk_type("avoid", 1.0),
     }
     body = Module(
         "Body",
-        inputs=(ball, pose, "attack"),
+        inputs=(ball, pose, "attack", robots),
         memory=_LegChoice,
         observe=body_observe,
         actions=tuple(walk_types.values()),
         policy=lambda s: walk_types[s.walk_type],
         period=BEHAVIOUR_PERIOD,
-        doc="walk at the ball, slow near it, circle to face the goal, align for the kick",
+        doc="walk at the ball, slow near it, circle to face the goal, align for the kick, "
+        "step round a robot in the way",
     )
 
     approach_ball = Module(

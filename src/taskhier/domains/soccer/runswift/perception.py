@@ -15,7 +15,7 @@ from typing import Final, NamedTuple
 import numpy as np
 
 from taskhier.core.module import Module
-from taskhier.domains.soccer.sim.body import foot_position
+from taskhier.domains.soccer.sim.body import SLIP, foot_position
 from taskhier.domains.soccer.sim.field import DEFAULT_FIELD
 from taskhier.domains.soccer.sim.interface import TICK, SensorFrame
 from taskhier.perception import (
@@ -30,6 +30,11 @@ from taskhier.perception import (
 #: The ball counts as "kickable" within this distance of the pelvis (m), "near" within NEAR.
 KICKABLE: Final = 0.3
 NEAR: Final = 1.0
+#: Robots seen are remembered this long (s), moved with the odometry meanwhile.
+OBSTACLE_MEMORY: Final = 2.0
+
+#: The nearest robot seen lately: (distance, bearing), or None.
+Obstacle = tuple[float, float] | None
 
 
 class Ball(NamedTuple):
@@ -59,7 +64,7 @@ class Ball(NamedTuple):
 class Perception:
     """A robot's filters, run at most once per frame."""
 
-    __slots__ = ("_ball", "_pose", "_time", "ball", "frame", "localiser")
+    __slots__ = ("_ball", "_obstacle", "_pose", "_robots", "_time", "ball", "frame", "localiser")
 
     def __init__(self, seed: int | np.random.Generator | None = None) -> None:
         self.ball = BallTracker()
@@ -70,12 +75,16 @@ class Perception:
         self._time = -math.inf
         self._ball: Ball | None = None
         self._pose: PoseEstimate | None = None
+        #: Robots seen, by ident: [x, y, time seen] in the robot frame.
+        self._robots: dict[str, list[float]] = {}
+        self._obstacle: Obstacle = None
 
     def placed(self, pose: tuple[float, float, float], spread: float = 0.05) -> None:
         """The referee put the robot at a known pose: the localiser starts there, and what
         the robot saw before (relative to where it was) is forgotten."""
         self.localiser.reset(pose, spread=spread, heading_spread=0.05)
         self.ball.reset()
+        self._robots.clear()
         self._time = -math.inf
 
     def _run(self) -> None:
@@ -89,16 +98,49 @@ class Perception:
         ball.predict(TICK, frame.odometry)
         localiser = self.localiser
         localiser.predict(frame.odometry)
+        robots = self._robots
+        if robots:
+            self._move_robots(frame.odometry)
         if frame.sightings:
             for seen in frame.sightings:
                 if seen.kind == "ball":
                     ball.update(seen.distance, seen.bearing)
+                elif seen.kind == "robot":
+                    robots[seen.ident] = [
+                        seen.distance * math.cos(seen.bearing),
+                        seen.distance * math.sin(seen.bearing),
+                        frame.time,
+                    ]
             localiser.update(frame.sightings)
+        self._obstacle = self._nearest(frame.time)
         estimate = ball.estimate(KICKABLE, NEAR)
         lx, ly, _, _ = foot_position("L", frame.joints)
         rx, ry, _, _ = foot_position("R", frame.joints)
         self._ball = Ball(estimate, estimate.x - 0.5 * (lx + rx), estimate.y - 0.5 * (ly + ry))
         self._pose = localiser.estimate()
+
+    def _move_robots(self, odometry: tuple[float, float, float]) -> None:
+        forward, left, turn = (v * SLIP for v in odometry)
+        c, s = math.cos(turn), math.sin(turn)
+        for track in self._robots.values():
+            x, y = track[0] - forward, track[1] - left
+            track[0], track[1] = c * x + s * y, -s * x + c * y
+
+    def _nearest(self, now: float) -> Obstacle:
+        best: Obstacle = None
+        for ident, (x, y, seen) in list(self._robots.items()):
+            if now - seen > OBSTACLE_MEMORY:
+                del self._robots[ident]
+                continue
+            d = math.hypot(x, y)
+            if best is None or d < best[0]:
+                best = (d, math.atan2(y, x))
+        return best
+
+    def obstacle_state(self) -> Obstacle:
+        """The nearest robot seen in the last :data:`OBSTACLE_MEMORY` s."""
+        self._run()
+        return self._obstacle
 
     def ball_state(self) -> Ball:
         """This tick's ball (the filters run on first use in a tick)."""
@@ -134,4 +176,15 @@ def localiser() -> Module:
         inputs=("perception",),
         observe=Perception.pose_state,
         doc="particle filter over goal posts and odometry; blocks lost / uncertain / localised",
+    )
+
+
+def obstacles() -> Module:
+    """The nearest robot seen lately, as (distance, bearing), or None: walking modules step
+    round it rather than into it (robots that collide hard fall)."""
+    return Module(
+        "Obstacles",
+        inputs=("perception",),
+        observe=Perception.obstacle_state,
+        doc="robots seen in the last 2 s, moved with the odometry; the nearest one",
     )
