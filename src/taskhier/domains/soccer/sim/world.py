@@ -228,7 +228,8 @@ class World:
 
     def _collide_robots(self) -> None:
         """Keep robots apart; the tick two robots first touch is an impact, and its closing
-        speed (along the line between them) may make them fall."""
+        speed (of their walking velocities, along the line between them) may make them
+        fall."""
         active = [r for r in self.robots.values() if not r.penalised]
         touching: set[tuple[str, str]] = set()
         for i, a in enumerate(active):
