@@ -21,3 +21,12 @@ def test_sequential_actions_are_marked_with_oplus() -> None:
     text = hierarchy_to_dot(Hierarchy(root))
     assert 'label="⊕"' in text and 'label="⊗ all"' in text
     assert '"A" [shape=box, label="A\\na=1"];' in text
+
+
+def test_the_runswift_graph_reaches_the_joint_motors_and_names_functions_not_addresses() -> None:
+    from taskhier.domains.soccer.runswift import build_hierarchy
+
+    text = hierarchy_to_dot(build_hierarchy())
+    assert 'label="LKneePitch"' in text and 'label="RAnklePitch"' in text
+    assert "0x" not in text, "a function parameter printed with its memory address"
+    assert "forward=<lambda>" in text

@@ -117,13 +117,12 @@ class Invoke(Action):
 
 def _invoke_name(instance: str, goal: Exit | None, params: dict[str, Any]) -> str:
     bits = [] if goal is None else [_goal_text(goal)]
-    bits += [
-        f"{k}={getattr(v, '__name__', 'f') if callable(v) else repr(v)}" for k, v in params.items()
-    ]
+    bits += [f"{k}={param_text(v)}" for k, v in params.items()]
     return f"{instance}({', '.join(bits)})" if bits else instance
 
 
-def _param_text(value: Any) -> str:
+def param_text(value: Any) -> str:
+    """A parameter as shown in names and drawings: a function by its name, else its repr."""
     return str(getattr(value, "__name__", "f")) if callable(value) else repr(value)
 
 

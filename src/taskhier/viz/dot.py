@@ -2,7 +2,15 @@
 
 from __future__ import annotations
 
-from taskhier.core.actions import Action, Concurrent, Invoke, Null, Primitive, Sequential
+from taskhier.core.actions import (
+    Action,
+    Concurrent,
+    Invoke,
+    Null,
+    Primitive,
+    Sequential,
+    param_text,
+)
 from taskhier.core.hierarchy import Hierarchy
 from taskhier.core.module import Module
 
@@ -74,10 +82,14 @@ def _action_edges(hierarchy: Hierarchy, module: Module, action: Action, index: i
             f"  {node} [shape=diamond, label={_quote(symbol)}, tooltip={_quote(action.name)}];",
             f"  {owner} -> {node};",
         ]
-        for part in action.parts:
+        for number, part in enumerate(action.parts):
             if isinstance(part, Invoke):
                 child = _quote(hierarchy.resolve(part).name)
                 out.append(f"  {node} -> {child} [label={_quote(_goal_label(part))}];")
+            elif isinstance(part, Primitive):
+                leaf = _quote(f"{module.name}#{index}.{number}")
+                out.append(f"  {leaf} [shape=plaintext, fontsize=9, label={_quote(part.name)}];")
+                out.append(f"  {node} -> {leaf} [arrowhead=none, color=gray60];")
         return out
     return []
 
@@ -90,5 +102,5 @@ def _goal_label(invoke: Invoke) -> str:
     if goal is not None:
         when = getattr(goal.when, "__name__", "pred") if callable(goal.when) else repr(goal.when)
         bits.append(when if goal.action is None else f"{when}, {goal.action.name}")
-    bits += [f"{k}={v!r}" for k, v in invoke.params.items()]
+    bits += [f"{k}={param_text(v)}" for k, v in invoke.params.items()]
     return "; ".join(bits)
