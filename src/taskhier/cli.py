@@ -4,8 +4,6 @@ from __future__ import annotations
 
 import argparse
 import json
-import shutil
-import subprocess
 import sys
 from collections.abc import Callable, Iterator, Sequence
 from dataclasses import asdict
@@ -45,6 +43,7 @@ from taskhier.learning.experiment import (
 )
 from taskhier.viz.dot import hierarchy_to_dot
 from taskhier.viz.plots import plot_curves
+from taskhier.viz.svg import hierarchy_to_svg
 from taskhier.viz.terminal import print_tick
 
 #: Hierarchies that `taskhier graph NAME` can draw.
@@ -164,8 +163,8 @@ def build_parser() -> argparse.ArgumentParser:
         "-o",
         type=Path,
         metavar="FILE",
-        help="write the DOT to FILE instead of standard output (FILE.svg: render it to SVG "
-        "with Graphviz's dot, which must be installed)",
+        help="write the DOT to FILE instead of standard output; FILE.svg draws the graph as "
+        "SVG without Graphviz (for Graphviz's own layout: dot -Tsvg FILE.dot)",
     )
     graph.set_defaults(handler=_run_graph)
 
@@ -469,10 +468,7 @@ def _run_graph(args: argparse.Namespace) -> int:
     if args.output is None:
         sys.stdout.write(text)
     elif args.output.suffix == ".svg":
-        dot = shutil.which("dot")
-        if dot is None:
-            raise ValueError("writing SVG needs Graphviz's `dot` on the PATH; write .dot instead")
-        subprocess.run([dot, "-Tsvg", "-o", str(args.output)], input=text, text=True, check=True)
+        args.output.write_text(hierarchy_to_svg(GRAPHS[args.name]()), encoding="utf-8")
     else:
         args.output.write_text(text, encoding="utf-8")
     return 0
