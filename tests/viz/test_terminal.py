@@ -18,3 +18,12 @@ def test_a_tick_prints_as_an_indented_tree_with_statuses() -> None:
     assert "House  s='upper-right'  ⊗(X(5, left), Y(7, null))  [running]" in lines[1]
     assert lines[2].lstrip("│├└─ ").startswith("X  s=7 b=1  left  [running]")
     assert lines[3].lstrip("│├└─ ").startswith("Y  s=7 b=1  null  [waiting]")
+
+
+def test_labels_round_floats_and_summarise_big_containers() -> None:
+    from taskhier.viz.terminal import short
+
+    assert short(0.123456) == "0.123"
+    assert short({"a": 1.0, "b": [1, 2]}) == "{'a': 1, 'b': [1, 2]}"
+    assert short({f"j{i}": 0.0 for i in range(11)}) == "{11 entries}"
+    assert short(list(range(9))) == "[9 items]"

@@ -16,7 +16,7 @@ from taskhier.execution.trace import NodeRecord, TickRecord
 
 RawNode = tuple[Instance, Any, Any, Action | None, str]
 #: The module name of the records of primitives issued as parts of a ⊗ (e.g. joint motors).
-PRIMITIVE = "(primitive)"
+PRIMITIVE = "primitive"
 
 
 class Mode(Enum):
