@@ -23,6 +23,7 @@ from taskhier.domains.soccer.runswift.behaviour import (
 )
 from taskhier.domains.soccer.runswift.motion import Motion
 from taskhier.domains.soccer.runswift.perception import Perception
+from taskhier.domains.soccer.sim.field import DEFAULT_FIELD
 from taskhier.domains.soccer.sim.interface import JointCommand, SensorFrame
 from taskhier.domains.soccer.sim.world import DEFENDING, KICKOFF
 from taskhier.domains.soccer.teams.simple import RETURN_HEADING, FallDetector
@@ -32,7 +33,7 @@ from taskhier.execution.trace import TickRecord
 
 #: Where the referee puts a robot coming back from a penalty: its kick-off x, on the −y
 #: touch line, facing the field (the simulator's rule).
-_TOUCH_LINE_Y: Final = -2.0
+_TOUCH_LINE_Y: Final = -DEFAULT_FIELD.half_width
 
 
 class _Robot:
@@ -86,7 +87,7 @@ class RunswiftTeam:
             self.sensors[robot.prefix + "perception"] = robot.perception
             self.sensors[robot.prefix + "attack"] = self.attack
             self.sensors[robot.prefix + "player"] = robot.player
-            self._placed(robot, kicking=True)
+            self._placed(robot, self._kickoff(robot.player, kicking=True))
 
     # ----------------------------------------------------------------- geometry
     def _kickoff(self, player: int, kicking: bool) -> tuple[float, float, float]:
@@ -105,9 +106,9 @@ class RunswiftTeam:
             return data.kicking_team == team.colour
         return data.kicking_team == self.team_number
 
-    def _placed(self, robot: _Robot, *, kicking: bool) -> None:
+    def _placed(self, robot: _Robot, kickoff: tuple[float, float, float]) -> None:
         """The referee put the robot on its kick-off spot (start, and every SET)."""
-        robot.perception.placed(self._kickoff(robot.player, kicking))
+        robot.perception.placed(kickoff)
         robot.motion.reset()
 
     # ----------------------------------------------------------------- one tick
@@ -124,23 +125,24 @@ class RunswiftTeam:
             state = robot.receiver.state or GameState.INITIAL
             penalised = robot.receiver.penalised(player)
             is_set = state is GameState.SET
+            kickoff = self._kickoff(player, self._kicking(robot))
             if is_set and not robot.was_set:
-                self._placed(robot, kicking=self._kicking(robot))
+                self._placed(robot, kickoff)
             elif robot.was_penalised and not penalised:
-                x, _, _ = self._kickoff(player, self._kicking(robot))
-                robot.perception.placed((x, _TOUCH_LINE_Y, RETURN_HEADING), spread=0.1)
+                robot.perception.placed((kickoff[0], _TOUCH_LINE_Y, RETURN_HEADING), spread=0.1)
             robot.was_set = is_set
             robot.was_penalised = penalised
             robot.perception.frame = frame
             sensors[prefix + "time"] = now
             sensors[prefix + "game_state"] = state
             sensors[prefix + "penalised"] = penalised
-            sensors[prefix + "fallen"] = self.fall_detector(frame.imu)
+            fallen = self.fall_detector(frame.imu)
+            sensors[prefix + "fallen"] = fallen
             sensors[prefix + "cop"] = _coronal_cop(frame.foot_sensors)
-            sensors[prefix + "kickoff"] = self._kickoff(player, self._kicking(robot))
+            sensors[prefix + "kickoff"] = kickoff
             sensors["game_state"] = state
             ball = robot.perception.ball_state()
-            fit = not penalised and sensors[prefix + "fallen"] is None and player != 1
+            fit = not penalised and fallen is None and player != 1
             distances[player] = role_distance(ball) if fit else math.inf
         for player in frames:
             others = [d for p, d in distances.items() if p != player]
