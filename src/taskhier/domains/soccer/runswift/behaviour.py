@@ -266,6 +266,22 @@ class PlayerState(NamedTuple):
     ball: str
 
 
+def follow(
+    walk: Module, power: float = 1.0, *, instance: str | None = None, name: str | None = None
+) -> Invoke:
+    """Invoke the walk with the caller's state's ``forward``, ``left`` and ``turn``, every
+    tick (a walk type whose parameters are set by state)."""
+    return Invoke(
+        walk,
+        forward=lambda s: s.forward,
+        left=lambda s: s.left,
+        turn=lambda s: s.turn,
+        power=power,
+        instance=instance,
+        name=name,
+    )
+
+
 def role_distance(ball: Ball) -> float:
     """The ball distance the role decision uses: the tracker's estimate, even while the eye
     is off the ball (localising), until it is :data:`BALL_FORGOTTEN` s old."""
@@ -353,15 +369,7 @@ def build_hierarchy(
         inputs=("@target", pose, robots),
         observe=walk_to_observe,
         partition=lambda s: s.arrived,
-        actions=(
-            Invoke(
-                walk,
-                forward=lambda s: s.forward,
-                left=lambda s: s.left,
-                turn=lambda s: s.turn,
-                power=1.0,
-            ),
-        ),
+        actions=(follow(walk),),
         period=BEHAVIOUR_PERIOD,
         doc="walk to a field position and heading, stepping round robots in the way",
     )
@@ -387,15 +395,7 @@ def build_hierarchy(
         return BodyState("slow" if b.distance < SLOW_NEAR else "straight", forward, left, turn)
 
     def walk_type(kind: str, power: float) -> Invoke:
-        return Invoke(
-            walk,
-            instance=f"Walk[{kind}]",
-            name=kind,
-            forward=lambda s: s.forward,
-            left=lambda s: s.left,
-            turn=lambda s: s.turn,
-            power=power,
-        )
+        return follow(walk, power, instance=f"Walk[{kind}]", name=kind)
 
     walk_types = {
         "straight": walk_type("straight", 1.0),
