@@ -90,3 +90,81 @@ def test_reset_forgets_runtime_state() -> None:
     engine.reset()
     assert inst.memory == {"total": 0} and not inst.active and engine.tick_no == 0
     assert engine.tick({"speed": 1}) == {"log": 1}
+
+
+def counting_filter() -> Module:
+    """A perception module with memory: counts the ticks it was sensed, sums its sensor."""
+
+    def observe(memory: dict[str, int], seen: int) -> tuple[int, int]:
+        memory["ticks"] += 1
+        memory["sum"] += seen
+        return memory["ticks"], memory["sum"]
+
+    return Module(
+        "Filter", inputs=("seen",), observe=observe, memory=lambda: {"ticks": 0, "sum": 0}
+    )
+
+
+def two_readers(ball: Module) -> Module:
+    """A robot whose root and whose one child both read the perception module ``ball``."""
+    head = Module("Head", inputs=(ball,), actions=(Primitive("yaw", lambda s: s[1]),))
+    return Module("Robot", inputs=(ball,), actions=(Invoke(head),))
+
+
+def test_readers_in_one_scope_share_one_perception_instance() -> None:
+    ball = counting_filter()
+    engine = Engine(Hierarchy(two_readers(ball), sensors=["seen"]))
+    for seen in (1, 2, 3):
+        command = engine.tick({"seen": seen})
+    assert command == {"yaw": 6}
+    shared = engine.instance("Robot/Filter")
+    assert engine.instance("Robot/Head").children["Filter"] is shared
+    assert shared.memory == {"ticks": 3, "sum": 6}
+    assert [i.path for i in engine.root.walk()].count("Robot/Filter") == 1
+
+
+def test_each_scope_has_its_own_perception_instance() -> None:
+    ball = counting_filter()
+    robot = two_readers(ball)
+    team = Module(
+        "Team",
+        actions=(
+            Concurrent(
+                Invoke(robot, instance="A", scope="A"), Invoke(robot, instance="B", scope="B")
+            ),
+        ),
+    )
+    engine = Engine(Hierarchy(team, sensors=["seen"]))
+    command = engine.tick({"A.seen": 1, "B.seen": 10})
+    assert command == {"A.yaw": 1, "B.yaw": 10}
+    assert engine.instance("Team/A/Filter") is not engine.instance("Team/B/Filter")
+
+
+def test_a_shared_filter_keeps_running_while_its_first_reader_is_inactive() -> None:
+    ball = counting_filter()
+    watcher = Module("Watcher", inputs=(ball,), actions=(Primitive("yaw", lambda s: s[0]),))
+    scanner = Module("Scanner", inputs=(ball,), actions=(Primitive("yaw", 0),))
+    watch, scan = Invoke(watcher), Invoke(scanner)
+    root = Module(
+        "Robot",
+        inputs=("look",),
+        actions=(watch, scan),
+        policy=lambda look: watch if look else scan,
+    )
+    engine = Engine(Hierarchy(root, sensors=["seen", "look"]))
+    for look in (False, False, True):
+        command = engine.tick({"seen": 1, "look": look})
+    assert (
+        engine.instance("Robot/Watcher/Filter")
+        is engine.instance("Robot/Scanner").children["Filter"]
+    )
+    assert command == {"yaw": 3}
+
+
+def test_reset_restarts_a_shared_perception_instance_once() -> None:
+    ball = counting_filter()
+    engine = Engine(Hierarchy(two_readers(ball), sensors=["seen"]))
+    engine.tick({"seen": 5})
+    engine.reset()
+    engine.tick({"seen": 1})
+    assert engine.instance("Robot/Filter").memory == {"ticks": 1, "sum": 1}

@@ -64,6 +64,8 @@ class Engine:
         self.command: dict[str, Any] = {}
         self.raw: list[RawNode | None] | None = None
         self.interrupt_listeners: list[Callable[[Instance], None]] = []
+        self.perception: dict[tuple[str, str], Instance] = {}
+        """The perception instances by (scope prefix, module name): one per scope."""
         self.root = Instance(self, hierarchy, hierarchy.root, hierarchy.root.name, None)
         self._root_call = Invoke(hierarchy.root)
         self._by_path = {inst.path: inst for inst in self.root.walk()}

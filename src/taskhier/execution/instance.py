@@ -92,9 +92,13 @@ class Instance:
         self.parent = parent
         self.path: str = name if parent is None else f"{parent.path}/{name}"
         self.prefix = prefix
+        shared = {
+            p.name: self._perception(engine, hierarchy, p) for p in module.perception_inputs()
+        }
         scopes = hierarchy.scopes(module)
         self.children: dict[str, Instance] = {
-            child_name: Instance(
+            child_name: shared.get(child_name)
+            or Instance(
                 engine,
                 hierarchy,
                 child,
@@ -132,6 +136,16 @@ class Instance:
         self.active = False
 
     # ----------------------------------------------------------------- building
+    def _perception(self, engine: Engine, hierarchy: Hierarchy, module: Module) -> Instance:
+        """The one instance of a perception module in this scope: made under its first
+        reader, read by every other reader in the scope (one filter per robot)."""
+        key = (self.prefix, module.name)
+        found = engine.perception.get(key)
+        if found is None:
+            found = Instance(engine, hierarchy, module, module.name, self, self.prefix)
+            engine.perception[key] = found
+        return found
+
     def _new_memory(self) -> Any:
         """A fresh memory from the module's factory; a failing factory is a ModuleError."""
         factory = self.module.memory
@@ -427,7 +441,8 @@ class Instance:
         """This instance and all below it, depth first."""
         out = [self]
         for child in self.children.values():
-            out.extend(child.walk())
+            if child.parent is self:
+                out.extend(child.walk())
         return out
 
     def reset(self) -> None:
@@ -441,7 +456,8 @@ class Instance:
         self.running = self.lingering = None
         self.exiting = self.fresh = self.active = False
         for child in self.children.values():
-            child.reset()
+            if child.parent is self:
+                child.reset()
 
     def __repr__(self) -> str:
         return f"<Instance {self.path} state={self.state!r}>"
