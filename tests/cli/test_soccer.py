@@ -26,11 +26,11 @@ def test_options_that_cannot_apply_are_refused(tmp_path: Path) -> None:
     refused("soccer", "--mode", "hierarchical", says="--mode: applies to a runswift2010 team")
     refused("soccer", "--realtime", says="--realtime: needs --processes")
     refused("soccer", "--processes", "--picture", "x.png", says="--picture: not with --processes")
-    refused("soccer", "--processes", "--mode", "polling", says="--mode: not with --processes")
 
 
-def test_the_runswift_robots_play_in_processes_and_talk_over_udp() -> None:
-    args = ["soccer", "--team-a", "runswift2010", "--processes", *TINY, "--json"]
+def test_the_runswift_robots_play_strictly_in_processes_and_talk_over_udp() -> None:
+    args = ["soccer", "--team-a", "runswift2010", "--processes", "--mode", "hierarchical"]
+    args += [*TINY, "--json"]
     done = taskhier(*args)
     assert done.returncode == 0, done.stderr
     result = json.loads(done.stdout)

@@ -82,7 +82,8 @@ def add(commands: Any) -> None:
     soccer.add_argument(
         "--mode",
         choices=("polling", "hierarchical"),
-        help="execution mode of the runswift2010 robots' engines (default: polling; in-process)",
+        help="execution mode of the runswift2010 robots' engines, in one process or in robot "
+        "processes (default: polling)",
     )
     soccer.add_argument(
         "--trace",
@@ -149,7 +150,6 @@ def _check(args: argparse.Namespace) -> None:
         "not with --processes (in-process only)",
         "--trace",
         "--picture",
-        "--mode",
     )
     refuse(args, args.trace is not None, "needs --trace FILE.jsonl", "--trace-every")
     refuse(args, bool(hierarchies), "applies to a runswift2010 team only", "--mode", "--trace")
@@ -263,9 +263,10 @@ def _run_processes(args: argparse.Namespace, rules: Any) -> int:
     opened = args.record.open("w", encoding="utf-8", buffering=LINES) if args.record else None
     with opened if opened is not None else contextlib.nullcontext() as record:
         try:
+            mode = args.mode or DEFAULT_MODE
             outcome = play_match_processes(
-                args.team_a,
-                args.team_b,
+                team(args.team_a, mode, False, []),
+                team(args.team_b, mode, False, []),
                 rules=rules,
                 seed=args.seed,
                 record=record,

@@ -10,6 +10,7 @@ import pytest
 
 from taskhier.domains.soccer.gamecontroller.controller import MatchRules
 from taskhier.domains.soccer.match import TEAMS, play_match
+from taskhier.domains.soccer.runswift import RunswiftTeam
 from taskhier.domains.soccer.runtime.gamecontroller_process import GameControllerError
 from taskhier.domains.soccer.runtime.processes import (
     GAMECONTROLLER,
@@ -155,4 +156,19 @@ def test_a_killed_runswift_robot_goes_limp_and_its_teammates_play_on() -> None:
     assert "FINISHED: final whistle" in record.getvalue()
     assert set(result.team_received) == set(ROBOTS) - {"A3"}, "the others reported at the end"
     assert result.team_received["A1"] > 0 and result.team_received["A2"] > 0
+    assert multiprocessing.active_children() == []
+
+
+def test_robot_processes_run_the_team_options_they_are_given() -> None:
+    def log(play: object, **kwargs: object) -> str:
+        out = io.StringIO()
+        play(rules=SHORT, seed=2, record=out, **kwargs)  # type: ignore[operator]
+        return out.getvalue()
+
+    strict = RunswiftTeam(mode="hierarchical")
+    here = log(lambda **k: play_match(strict, TEAMS["simple"], **k))
+    apart = log(lambda **k: play_match_processes(RunswiftTeam(mode="hierarchical"), "simple", **k))
+    polling = log(lambda **k: play_match(RunswiftTeam(), TEAMS["simple"], **k))
+    assert here == apart
+    assert here != polling, "the two modes play this seed differently, so the test can fail"
     assert multiprocessing.active_children() == []

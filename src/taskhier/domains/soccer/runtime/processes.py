@@ -39,7 +39,7 @@ from taskhier.domains.soccer.comms import DeliveryModel, UdpRadio
 from taskhier.domains.soccer.gamecontroller.controller import MatchRules
 from taskhier.domains.soccer.gamecontroller.protocol import ReturnData, ReturnMessage
 from taskhier.domains.soccer.gamecontroller.receiver import send_return
-from taskhier.domains.soccer.match import TEAMS, MatchResult, Talker, run_match
+from taskhier.domains.soccer.match import TEAMS, MatchResult, Talker, TeamFactory, run_match
 from taskhier.domains.soccer.runtime.child import (
     connect_to_parent,
     inject,
@@ -137,7 +137,7 @@ def _drain(radio: socket.socket) -> tuple[bytes, ...]:
 def robot_process(
     endpoint: str,
     name: str,
-    team: str,
+    team: TeamFactory,
     team_number: int,
     attack: float,
     player: int,
@@ -160,7 +160,7 @@ def robot_process(
     radio.bind((LOOPBACK, 0))
     radio.setblocking(False)
     team_radio = UdpRadio(team_number, player, comms)
-    controller = TEAMS[team](team_number, attack, player)
+    controller = team(team_number, attack, player)
     if isinstance(controller, Talker):
         controller.connect(team_radio)
     alive = ReturnData(version=1, team=team_number, player=player, message=ReturnMessage.ALIVE)
@@ -216,8 +216,8 @@ def _final_reports(router: zmq.Socket[bytes], live: set[str]) -> dict[str, dict[
 
 
 def play_match_processes(
-    team_a: str,
-    team_b: str,
+    team_a: str | TeamFactory,
+    team_b: str | TeamFactory,
     *,
     rules: MatchRules | None = None,
     seed: int = 0,
@@ -231,17 +231,16 @@ def play_match_processes(
     comms: DeliveryModel | None = None,
 ) -> ProcessMatchResult:
     """Play a match with a GameController process and six robot processes (teams by name,
-    see `match.TEAMS`) in the world ``profile`` (see `sim.profile`), the team wireless of
-    model ``comms`` (default: as `match.play_match`).
+    see `match.TEAMS`, or as team factories that pickle, e.g. a ``RunswiftTeam`` with
+    options) in the world ``profile`` (see `sim.profile`), the team wireless of model
+    ``comms`` (default: as `match.play_match`).
 
     In lockstep (the default) the world waits for every answer; with `realtime` each tick
     also waits for its wall-clock time, so a match lasts as long as a real one. `faults`
     maps robot names, or `GAMECONTROLLER`, to (simulated time, "die" | "stall") for fault
     injection. Raises `GameControllerError` if the GameController process dies or does not
     answer for `gamecontroller_timeout` seconds."""
-    for team in (team_a, team_b):
-        if team not in TEAMS:
-            raise ValueError(f"unknown team {team!r} (known: {', '.join(sorted(TEAMS))})")
+    factory_a, factory_b = (_factory(team_a), _factory(team_b))
     faults = faults or {}
     rules = rules or MatchRules()
     model = comms if comms is not None else DeliveryModel(seed=seed)
@@ -268,7 +267,7 @@ def play_match_processes(
             seed=seed, rules=rules, team_numbers=TEAM_NUMBERS, game_controller=gc, profile=profile
         )
         for robot in world.robots.values():
-            team, attack = (team_a, 0.0) if robot.team == "A" else (team_b, math.pi)
+            team, attack = (factory_a, 0.0) if robot.team == "A" else (factory_b, math.pi)
             args = (
                 endpoint,
                 robot.name,
@@ -366,3 +365,13 @@ def _introduce_teammates(
             if other.team == robot.team and other.name != name and other.name in live
         }
         router.send_multipart([name.encode(), PEERS, json.dumps(peers).encode()])
+
+
+def _factory(team: str | TeamFactory) -> TeamFactory:
+    """A team by name (see `match.TEAMS`), or a team factory itself, which must pickle: each
+    robot process gets its own copy (e.g. ``RunswiftTeam(mode="hierarchical")``)."""
+    if not isinstance(team, str):
+        return team
+    if team not in TEAMS:
+        raise ValueError(f"unknown team {team!r} (known: {', '.join(sorted(TEAMS))})")
+    return TEAMS[team]
