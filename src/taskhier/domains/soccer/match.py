@@ -96,6 +96,16 @@ class MatchInterrupted(KeyboardInterrupt):
 Decide = Callable[[World, Mapping[str, SensorFrame]], dict[str, JointCommand]]
 
 
+class Disturber(Protocol):
+    """What disturbs a match (:class:`~.sim.disturbances.Disturbances`): after each world
+    step it may act on the world and the team networks, and returns the frames as the robots
+    get them."""
+
+    def step(
+        self, world: World, frames: Mapping[str, SensorFrame], wireless: TeamWireless
+    ) -> Mapping[str, SensorFrame]: ...
+
+
 def play_match(
     team_a: TeamFactory,
     team_b: TeamFactory,
@@ -106,11 +116,12 @@ def play_match(
     on_tick: Callable[[World], None] | None = None,
     profile: str | WorldProfile = "realistic",
     comms: DeliveryModel | None = None,
+    disturbances: Disturber | None = None,
 ) -> MatchResult:
     """Play until the GameController says FINISHED; the referee restarts after half-time.
     ``profile`` is the world's (``"realistic"`` or ``"benign"``, see :mod:`.sim.profile`);
     ``comms`` the team wireless (default: the defaults of :class:`~.comms.DeliveryModel`,
-    seeded with ``seed``).
+    seeded with ``seed``); ``disturbances`` what disturbs the match (see `run_match`).
 
     `record` receives the match record (see `taskhier.domains.soccer.record`): a header,
     then the physical state once a simulated second and every event and state change.
@@ -130,7 +141,9 @@ def play_match(
     def decide(_: World, frames: Mapping[str, SensorFrame]) -> dict[str, JointCommand]:
         return {name: controllers[name].act(frame) for name, frame in frames.items()}
 
-    return run_match(world, decide, record=record, on_tick=on_tick, comms=model)
+    return run_match(
+        world, decide, record=record, on_tick=on_tick, comms=model, disturbances=disturbances
+    )
 
 
 class TeamWireless:
@@ -181,6 +194,10 @@ class TeamWireless:
             out[name] = replace(frame, team_packets=packets) if packets else frame
         return out
 
+    def blackout(self, team_number: int, start: float, end: float) -> None:
+        """Lose every message of team ``team_number`` sent in [``start``, ``end``) s."""
+        self.networks[team_number].add_blackout(start, end)
+
     def counts(self) -> dict[str, dict[str, int]]:
         """Per team label, its network's counts and the messages rejected."""
         return {
@@ -199,10 +216,13 @@ def run_match(
     record: IO[str] | None = None,
     on_tick: Callable[[World], None] | None = None,
     comms: DeliveryModel | None = None,
+    disturbances: Disturber | None = None,
 ) -> MatchResult:
     """The match loop shared by the runtimes: frames out, commands in, the world steps, and
     the team messages go through a `TeamWireless` of model ``comms`` (default: the
-    defaults of :class:`~.comms.DeliveryModel`).
+    defaults of :class:`~.comms.DeliveryModel`). After each step ``disturbances`` (if any)
+    acts on the world and the team networks and filters the frames, before the team
+    messages are added and before ``on_tick``.
 
     A KeyboardInterrupt inside the loop becomes `MatchInterrupted` with the result so far
     (the record holds every tick played)."""
@@ -211,7 +231,14 @@ def run_match(
     if record is not None:
         write_header(record, world)
     world.start()
-    frames: Mapping[str, SensorFrame] = wireless.deliver(world.step({}))
+
+    def sense(commands: Mapping[str, JointCommand]) -> dict[str, SensorFrame]:
+        frames: Mapping[str, SensorFrame] = world.step(commands)
+        if disturbances is not None:
+            frames = disturbances.step(world, frames, wireless)
+        return wireless.deliver(frames)
+
+    frames: Mapping[str, SensorFrame] = sense({})
     half_time_since: float | None = None
     logged = 0
     ticks = 0
@@ -219,7 +246,7 @@ def run_match(
         while world.gc.state is not GameState.FINISHED:
             commands = decide(world, frames)
             wireless.send(frames, commands)
-            frames = wireless.deliver(world.step(commands))
+            frames = sense(commands)
             ticks += 1
             if world.gc.state is GameState.INITIAL:
                 half_time_since = world.time if half_time_since is None else half_time_since

@@ -224,6 +224,11 @@ class TeamNetwork:
         self.counts["read"] += len(packets)
         return packets
 
+    def add_blackout(self, start: float, end: float, players: Iterable[int] | None = None) -> None:
+        """From now on lose every message sent in [``start``, ``end``) from or to ``players``
+        (None: every robot), as :meth:`DeliveryModel.blackout` (a burst decided mid-match)."""
+        self.model = self.model.blackout(start, end, players)
+
     def port(self, player: int) -> NetworkPort:
         """``player``'s end of the network, a transport for :class:`~.link.TeamLink`."""
         return NetworkPort(self, player)

@@ -589,6 +589,13 @@ class World:
                 )
         return things
 
+    def carry(self, name: str, x: float, y: float, theta: float, why: str) -> None:
+        """The referee picks robot ``name`` up and puts it down at ``(x, y, theta)`` as it is
+        (a fallen one stood up), logged as ``why``: the robot is not told (a disturbance,
+        :mod:`.disturbances`)."""
+        self._carry(self.robots[name], x, y, theta)
+        self.log.append((self.time, f"{name} {why}"))
+
     def go_limp(self, name: str, why: str) -> None:
         """The robot's controller is gone (a crashed or stalled process): like a real Nao
         whose motors lose stiffness, it collapses and takes no more commands."""
