@@ -41,7 +41,7 @@ from typing import Any
 
 import numpy as np
 
-from taskhier.domains.soccer.sim.body import SLIP
+from taskhier.domains.soccer.nao.sway import SLIP
 from taskhier.domains.soccer.sim.field import DEFAULT_FIELD
 from taskhier.domains.soccer.sim.interface import TICK
 from taskhier.domains.soccer.sim.vision import Sighting, Vision, WorldObject

@@ -9,8 +9,8 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from taskhier.domains.soccer.nao.sway import SLIP
 from taskhier.domains.soccer.sim.ball import ROLLING_DECELERATION, Ball
-from taskhier.domains.soccer.sim.body import SLIP
 from taskhier.domains.soccer.sim.vision import FRAME_RATE, Noise
 from taskhier.perception import BallTracker
 from tests.perception.helpers import HALF_FOV, START, ScriptedWalk, wrap

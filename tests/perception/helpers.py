@@ -10,8 +10,8 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from taskhier.domains.soccer.nao.sway import SLIP
 from taskhier.domains.soccer.sim.ball import Ball
-from taskhier.domains.soccer.sim.body import SLIP
 from taskhier.domains.soccer.sim.field import DEFAULT_FIELD
 from taskhier.domains.soccer.sim.interface import TICK
 from taskhier.domains.soccer.sim.vision import FRAME_RATE, Sighting, WorldObject

@@ -10,8 +10,8 @@ import math
 import numpy as np
 import pytest
 
+from taskhier.domains.soccer.nao.sway import SLIP
 from taskhier.domains.soccer.sim.ball import ROLLING_DECELERATION, Ball
-from taskhier.domains.soccer.sim.body import SLIP
 from taskhier.domains.soccer.sim.interface import TICK
 from taskhier.domains.soccer.sim.vision import Noise, Vision
 from taskhier.perception import BallTracker

@@ -9,7 +9,7 @@ import math
 import numpy as np
 import pytest
 
-from taskhier.domains.soccer.sim.body import SLIP
+from taskhier.domains.soccer.nao.sway import SLIP
 from taskhier.domains.soccer.sim.vision import Noise, Sighting
 from taskhier.perception import Localiser
 from tests.perception.helpers import (

@@ -4,9 +4,9 @@ import numpy as np
 from pettingzoo.test import parallel_api_test
 
 from taskhier.domains.soccer.gamecontroller.controller import MatchRules
+from taskhier.domains.soccer.nao.gait import stand_pose
+from taskhier.domains.soccer.nao.joints import JOINTS
 from taskhier.domains.soccer.parallel_env import OBSERVATION_SIZE, SoccerParallelEnv
-from taskhier.domains.soccer.sim.gait import stand_pose
-from taskhier.domains.soccer.sim.joints import JOINTS
 
 RULES = MatchRules(half_seconds=2.0, ready_seconds=0.5, set_seconds=0.5)
 

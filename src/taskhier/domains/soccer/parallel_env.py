@@ -18,9 +18,9 @@ from pettingzoo import ParallelEnv
 
 from taskhier.domains.soccer.gamecontroller.controller import MatchRules
 from taskhier.domains.soccer.gamecontroller.protocol import GameState
+from taskhier.domains.soccer.nao.joints import HIGH, JOINTS, LOW
 from taskhier.domains.soccer.nao.odometry import Odometer
 from taskhier.domains.soccer.sim.interface import JointCommand, SensorFrame
-from taskhier.domains.soccer.sim.joints import HIGH, JOINTS, LOW
 from taskhier.domains.soccer.sim.world import World
 
 OBSERVATION_SIZE = 21 + 8 + 5 + 3 + 4 + 1

@@ -6,9 +6,10 @@ import math
 import numpy as np
 import pytest
 
+from taskhier.domains.soccer.nao.gait import Walk, stand_pose
 from taskhier.domains.soccer.nao.odometry import ODOMETRY_SCALE, Odometer
+from taskhier.domains.soccer.nao.walk_limits import MAX_FORWARD, MAX_TURN
 from taskhier.domains.soccer.sim.body import RobotBody
-from taskhier.domains.soccer.sim.gait import MAX_FORWARD, MAX_TURN, Walk, stand_pose
 from taskhier.domains.soccer.sim.interface import TICK
 from taskhier.domains.soccer.sim.joints import JointState
 

@@ -1,4 +1,4 @@
-"""The Nao body: kinematics, walking that emerges from joint motion, sway, sensors, falls."""
+"""The Nao body: walking that emerges from joint motion, sway, sensors, falls, getting up."""
 
 from __future__ import annotations
 
@@ -7,25 +7,13 @@ from collections.abc import Callable, Mapping
 
 import pytest
 
-from taskhier.domains.soccer.sim.body import (
-    ANKLE_HEIGHT,
-    FSR_MAX,
-    GETUP_BACK,
-    GETUP_FRONT,
-    GETUP_MIN_FRACTION,
-    HIP_OFFSET_Y,
-    LEG_LENGTH,
-    SLIP,
-    STEP_CYCLE,
-    WEIGHT,
-    RobotBody,
-    foot_position,
-    getup_trajectory,
-    interpolate,
-)
-from taskhier.domains.soccer.sim.gait import STAND_HEIGHT, Walk, leg_ik, stand_pose
-from taskhier.domains.soccer.sim.joints import LIMITS, MAX_SPEED, JointState
-from taskhier.domains.soccer.teams.motions import peak_joint_speed
+from taskhier.domains.soccer.nao.gait import STAND_HEIGHT, Walk, stand_pose
+from taskhier.domains.soccer.nao.getup import getup_trajectory
+from taskhier.domains.soccer.nao.keyframes import interpolate
+from taskhier.domains.soccer.nao.kinematics import HIP_OFFSET_Y, leg_ik
+from taskhier.domains.soccer.nao.sway import SLIP, STEP_CYCLE
+from taskhier.domains.soccer.sim.body import FSR_MAX, GETUP_MIN_FRACTION, WEIGHT, RobotBody
+from taskhier.domains.soccer.sim.joints import JointState
 
 DT = 0.01
 
@@ -79,39 +67,6 @@ def walk_steps(
         if walk.step_count >= target:
             return
     raise AssertionError("walk did not complete its steps")  # pragma: no cover
-
-
-# --- kinematics ---------------------------------------------------------------------------
-
-
-def test_straight_legs_put_the_feet_under_the_hips() -> None:
-    js = JointState()
-    assert foot_position("L", js) == pytest.approx((0.0, HIP_OFFSET_Y, LEG_LENGTH, 0.0))
-    assert foot_position("R", js) == pytest.approx((0.0, -HIP_OFFSET_Y, LEG_LENGTH, 0.0))
-
-
-def test_bent_knees_lower_the_pelvis_and_hip_pitch_swings_the_foot() -> None:
-    bent = foot_position("L", {"LHipPitch": -0.4, "LKneePitch": 0.8, "LAnklePitch": -0.4})
-    assert bent[2] < LEG_LENGTH - 0.01
-    assert bent[0] == pytest.approx(-0.0029 * math.sin(0.4), abs=1e-6)  # ~under the hip
-    forward = foot_position("L", {"LHipPitch": -0.3})
-    assert forward[0] == pytest.approx((0.100 + 0.1029) * math.sin(0.3))
-    assert forward[2] == pytest.approx((0.100 + 0.1029) * math.cos(0.3) + ANKLE_HEIGHT)
-
-
-def test_hip_roll_moves_the_foot_sideways_and_yaw_pitch_turns_both() -> None:
-    roll = 0.2
-    f = foot_position("R", {"RHipRoll": -roll})
-    assert f[1] == pytest.approx(-HIP_OFFSET_Y - (0.100 + 0.1029) * math.sin(roll))
-    yl = foot_position("L", {"LHipYawPitch": 0.3})[3]
-    yr = foot_position("R", {"LHipYawPitch": 0.3})[3]
-    assert (yl, yr) == pytest.approx((-0.3, 0.3))  # toes in
-    with pytest.raises(ValueError, match="leg"):
-        foot_position("X", js_zero())  # type: ignore[arg-type]
-
-
-def js_zero() -> JointState:
-    return JointState()
 
 
 # --- walking emerges from joint motion -----------------------------------------------------
@@ -370,22 +325,6 @@ def play(
         if up_at is None and body.fallen is None:
             up_at = t
     return up_at
-
-
-def test_getup_trajectories_are_timed_from_runswifts_and_within_limits() -> None:
-    # The sums of the keyframe durations in rUNSWift 2010's getupFront.pos and getupBack.pos.
-    assert GETUP_FRONT[-1][0] == pytest.approx(4.2)
-    assert GETUP_BACK[-1][0] == pytest.approx(8.2)
-    for frames in (GETUP_FRONT, GETUP_BACK):
-        assert peak_joint_speed(frames) <= MAX_SPEED
-        assert [t for t, _ in frames] == sorted(t for t, _ in frames)
-        for _, pose in frames:
-            assert len(pose) == 21
-            for name, v in pose.items():
-                lo, hi = LIMITS[name]
-                assert lo - 1e-9 <= v <= hi + 1e-9, name
-    with pytest.raises(ValueError):
-        getup_trajectory("side")
 
 
 @pytest.mark.parametrize("side", ["front", "back"])

@@ -1,4 +1,4 @@
-"""The Nao joint table and the speed-limited joint servos."""
+"""The speed-limited joint servos of the simulated Nao."""
 
 from __future__ import annotations
 
@@ -7,63 +7,8 @@ import math
 import numpy as np
 import pytest
 
-from taskhier.domains.soccer.sim.joints import (
-    HIGH,
-    INDEX,
-    JOINTS,
-    LIMITS,
-    LOW,
-    MAX_SPEED,
-    N_JOINTS,
-    JointState,
-    joint_index,
-)
-
-
-def test_joint_order_is_runswift_order() -> None:
-    assert N_JOINTS == 21
-    assert JOINTS[:7] == (
-        "HeadYaw",
-        "HeadPitch",
-        "LShoulderPitch",
-        "LShoulderRoll",
-        "LElbowYaw",
-        "LElbowRoll",
-        "LHipYawPitch",
-    )
-    assert JOINTS[12] == "RHipRoll"
-    assert JOINTS[-1] == "RElbowRoll"
-    assert "RHipYawPitch" not in JOINTS
-    assert all(INDEX[name] == i for i, name in enumerate(JOINTS))
-    assert set(LIMITS) == set(JOINTS)
-
-
-@pytest.mark.parametrize(
-    ("name", "low_deg", "high_deg"),
-    [
-        ("HeadYaw", -119.5, 119.5),
-        ("HeadPitch", -38.5, 29.5),
-        ("LHipYawPitch", -65.62, 42.44),
-        ("LHipRoll", -21.74, 45.29),
-        ("RHipRoll", -45.29, 21.74),
-        ("RHipPitch", -88.0, 27.73),
-        ("LKneePitch", -5.29, 121.04),
-        ("RAnklePitch", -67.97, 53.40),
-        ("LAnkleRoll", -22.79, 44.06),
-        ("RShoulderRoll", -94.5, -0.5),
-        ("LElbowRoll", -89.5, -0.5),
-        ("RElbowRoll", 0.5, 89.5),
-    ],
-)
-def test_limits_are_converted_to_radians(name: str, low_deg: float, high_deg: float) -> None:
-    low, high = LIMITS[name]
-    assert low == pytest.approx(math.radians(low_deg), abs=1e-12)
-    assert high == pytest.approx(math.radians(high_deg), abs=1e-12)
-    assert LOW[INDEX[name]] == low and HIGH[INDEX[name]] == high
-
-
-def test_head_yaw_is_about_two_radians() -> None:
-    assert LIMITS["HeadYaw"] == pytest.approx((-2.0857, 2.0857), abs=1e-4)
+from taskhier.domains.soccer.nao.joints import HIGH, INDEX, LIMITS, LOW, MAX_SPEED, N_JOINTS
+from taskhier.domains.soccer.sim.joints import JointState
 
 
 def test_default_state_is_within_limits() -> None:
@@ -131,8 +76,6 @@ def test_unknown_joint_raises_naming_it() -> None:
         js.command({"RHipYawPitch": 0.0})
     with pytest.raises(ValueError, match="Nose"):
         js.angle("Nose")
-    with pytest.raises(ValueError, match="Tail"):
-        joint_index("Tail")
     with pytest.raises(ValueError, match="HeadYaw"):
         js.command({"HeadYaw": float("nan")})
 

@@ -6,7 +6,7 @@ import pytest
 
 from taskhier.domains.soccer.gamecontroller import GameState, GameStateReceiver, Penalty
 from taskhier.domains.soccer.gamecontroller.controller import MatchRules
-from taskhier.domains.soccer.sim.gait import Walk
+from taskhier.domains.soccer.nao.gait import Walk
 from taskhier.domains.soccer.sim.interface import TICK, JointCommand
 from taskhier.domains.soccer.sim.world import World
 

@@ -23,32 +23,17 @@ from taskhier.domains.soccer.gamecontroller.protocol import (
     TeamInfo,
     encode,
 )
+from taskhier.domains.soccer.nao.gait import Stand, stand_pose
+from taskhier.domains.soccer.nao.getup import GETUP_BACK, GETUP_FRONT
+from taskhier.domains.soccer.nao.joints import LEG_JOINTS
+from taskhier.domains.soccer.nao.keyframes import Keyframes, MotionPlayer, duration, interpolate
+from taskhier.domains.soccer.nao.kicks import KICK_LEFT, KICK_RIGHT
 from taskhier.domains.soccer.sim.ball import Ball
-from taskhier.domains.soccer.sim.body import (
-    GETUP_BACK,
-    GETUP_FRONT,
-    Keyframes,
-    RobotBody,
-    foot_position,
-    interpolate,
-)
-from taskhier.domains.soccer.sim.gait import LEG_JOINTS, STAND_HEIGHT, Stand, stand_pose
+from taskhier.domains.soccer.sim.body import RobotBody
 from taskhier.domains.soccer.sim.interface import TICK, JointCommand, SensorFrame
 from taskhier.domains.soccer.sim.joints import JointState
 from taskhier.domains.soccer.sim.vision import Noise, Sighting, Vision, WorldObject
 from taskhier.domains.soccer.teams import SimpleRobot, SimpleTeam
-from taskhier.domains.soccer.teams.motions import (
-    KICK_BACK,
-    KICK_CLEARANCE,
-    KICK_LANDED,
-    KICK_LEFT,
-    KICK_LIFTED,
-    KICK_REACH,
-    KICK_RIGHT,
-    MotionPlayer,
-    duration,
-    kick_motion,
-)
 from taskhier.domains.soccer.teams.simple import KICK_X, KICK_Y
 
 TEAM = 7
@@ -498,45 +483,6 @@ def test_walks_to_a_ball_and_kicks_it_forward() -> None:
     assert kicked, "never kicked"
     assert pitch.body.fallen is None
     assert ball.x > 1.8
-
-
-@pytest.mark.parametrize("leg", ["L", "R"])
-def test_kick_motion_keeps_the_support_leg_the_longer_one(leg: str) -> None:
-    frames = kick_motion(leg)  # type: ignore[arg-type]
-    assert frames == (KICK_LEFT if leg == "L" else KICK_RIGHT)
-    assert frames[0][1] == pytest.approx(Stand().targets())
-    assert frames[-1][1] == pytest.approx(Stand().targets())
-    support = "R" if leg == "L" else "L"
-    gaps = []
-    reach = []
-    for i in range(round(duration(frames) / TICK) + 1):
-        pose = interpolate(frames, i * TICK)
-        s_fwd, _, s_h, _ = foot_position(support, pose)  # type: ignore[arg-type]
-        k_fwd, _, k_h, _ = foot_position(leg, pose)  # type: ignore[arg-type]
-        assert s_h == pytest.approx(STAND_HEIGHT, abs=3e-3)  # (2 mm higher mid-shift)
-        assert s_fwd == pytest.approx(0.0, abs=1e-3)  # and its foot under the hip
-        gaps.append(s_h - k_h)
-        reach.append(k_fwd)
-    assert min(reach) == pytest.approx(KICK_BACK) and max(reach) == pytest.approx(KICK_REACH)
-    # From lift-off to touch-down the kicking leg is KICK_CLEARANCE shorter or more.
-    up, down = (round(frames[k][0] / TICK) for k in (KICK_LIFTED, KICK_LANDED))
-    assert min(gaps[up : down + 1]) >= KICK_CLEARANCE - 1e-9
-    assert min(gaps) > -1e-9  # and it is never the longer one
-    with pytest.raises(ValueError):
-        kick_motion("X")  # type: ignore[arg-type]
-
-
-def test_motion_player_plays_keyframes_over_time() -> None:
-    player = MotionPlayer()
-    assert player.done(0.0) and not player.playing
-    with pytest.raises(RuntimeError):
-        player.targets(0.0)
-    player.start(KICK_RIGHT, 10.0)
-    assert not player.done(10.0 + duration(KICK_RIGHT) - 0.01)
-    assert player.done(10.0 + duration(KICK_RIGHT))
-    assert player.targets(11.0) == interpolate(KICK_RIGHT, 1.0)
-    player.stop()
-    assert not player.playing
 
 
 # --- the team and the cost ---------------------------------------------------------------------

@@ -1,7 +1,7 @@
-"""What runs on the robot below behaviour and that every team uses: odometry from its own
-legs, fall detection, the camera choice, robots seen, which goal is ours, and the places the
-handlers and the team agree on (kinematics and gait live in ``sim`` for now and are shared
-from there)."""
+"""What runs on the robot below behaviour and that every team uses: the joints, leg
+kinematics, the walk and its limits, keyframes (kicks, get-ups), odometry from its own legs,
+fall detection, the camera choice, robots seen, which goal is ours, and the places the
+handlers and the team agree on. The simulator imports the robot's facts from here."""
 
 from taskhier.domains.soccer.nao.camera import choose_camera
 from taskhier.domains.soccer.nao.colours import Ends, attacked_colour, defends_blue

@@ -2,9 +2,10 @@
 
 from __future__ import annotations
 
-from typing import Final
+from typing import Final, Literal
 
-from taskhier.domains.soccer.sim.body import FallSide
+#: Which way a fallen Nao lies: on its front or on its back.
+FallSide = Literal["front", "back"]
 
 #: |IMU pitch| (rad) beyond which the robot counts as fallen.
 FALL_PITCH: Final = 0.7

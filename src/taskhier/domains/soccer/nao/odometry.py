@@ -16,7 +16,8 @@ from __future__ import annotations
 from collections.abc import Mapping
 from typing import Final
 
-from taskhier.domains.soccer.sim.body import Stance, leg_stance, load_share, support_motion
+from taskhier.domains.soccer.nao.kinematics import Stance, leg_stance
+from taskhier.domains.soccer.nao.support import load_share, support_motion
 
 #: The share of the legs' motion that the robot believes reaches the ground (rUNSWift 2010).
 ODOMETRY_SCALE: Final = 0.9

@@ -41,9 +41,10 @@ from taskhier.core.actions import Action, Concurrent, Invoke, Sequential
 from taskhier.core.exits import Exit
 from taskhier.core.hierarchy import Hierarchy
 from taskhier.core.module import Module
+from taskhier.domains.soccer.nao.kinematics import Leg
+from taskhier.domains.soccer.nao.walk_limits import MAX_FORWARD, MAX_LEFT, MAX_TURN
 from taskhier.domains.soccer.runswift.motion import (
     HEAD,
-    Leg,
     Motion,
     getup_module,
     hold,
@@ -60,7 +61,6 @@ from taskhier.domains.soccer.runswift.perception import (
     obstacles,
 )
 from taskhier.domains.soccer.sim.field import DEFAULT_FIELD
-from taskhier.domains.soccer.sim.gait import MAX_FORWARD, MAX_LEFT, MAX_TURN
 from taskhier.domains.soccer.teams.simple import (
     AVOID_CLEAR,
     AVOID_DISTANCE,

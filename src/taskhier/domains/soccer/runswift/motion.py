@@ -15,24 +15,19 @@ from __future__ import annotations
 
 from collections.abc import Mapping
 from dataclasses import dataclass, field
-from typing import Any, Final, Literal, NamedTuple
+from typing import Any, Final, NamedTuple
 
 from taskhier.core.actions import Concurrent, Invoke, Primitive
 from taskhier.core.exits import Exit
 from taskhier.core.module import Module
-from taskhier.domains.soccer.sim.body import FallSide, getup_trajectory, interpolate
-from taskhier.domains.soccer.sim.gait import (
-    STAND_HEIGHT,
-    FeetTargets,
-    Walk,
-    leg_targets,
-    stand_pose,
-)
+from taskhier.domains.soccer.nao.fall import FallSide
+from taskhier.domains.soccer.nao.gait import STAND_HEIGHT, FeetTargets, Walk, stand_pose
+from taskhier.domains.soccer.nao.getup import getup_trajectory
+from taskhier.domains.soccer.nao.keyframes import MotionPlayer, duration, interpolate
+from taskhier.domains.soccer.nao.kicks import KICK_LEFT, KICK_RIGHT
+from taskhier.domains.soccer.nao.kinematics import Leg, leg_targets
 from taskhier.domains.soccer.sim.interface import TICK
-from taskhier.domains.soccer.teams.motions import KICK_LEFT, KICK_RIGHT, MotionPlayer, duration
 from taskhier.execution.instance import Instance
-
-Leg = Literal["L", "R"]
 
 LEFT_LEG: Final = (
     "LHipYawPitch",

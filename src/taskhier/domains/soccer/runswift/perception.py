@@ -15,9 +15,9 @@ from typing import Final, NamedTuple
 import numpy as np
 
 from taskhier.core.module import Module
+from taskhier.domains.soccer.nao.kinematics import foot_position
 from taskhier.domains.soccer.nao.odometry import Odometer
 from taskhier.domains.soccer.nao.robots import SeenRobots
-from taskhier.domains.soccer.sim.body import foot_position
 from taskhier.domains.soccer.sim.field import DEFAULT_FIELD
 from taskhier.domains.soccer.sim.interface import TICK, SensorFrame
 from taskhier.perception import (

@@ -23,11 +23,11 @@ from taskhier.domains.soccer.comms import TeammateBoard
 from taskhier.domains.soccer.gamecontroller.protocol import GameState
 from taskhier.domains.soccer.gamecontroller.receiver import GameStateReceiver
 from taskhier.domains.soccer.nao import Ends, FallDetector
+from taskhier.domains.soccer.nao.kinematics import foot_position
 from taskhier.domains.soccer.nao.odometry import Odometer
 from taskhier.domains.soccer.nao.places import DEFENDING, KICKOFF, RETURN_HEADING, START_X
 from taskhier.domains.soccer.nao.robots import SeenRobots
 from taskhier.domains.soccer.runswift.perception import KICKABLE, NEAR, OBSTACLE_MEMORY, Ball
-from taskhier.domains.soccer.sim.body import foot_position
 from taskhier.domains.soccer.sim.field import DEFAULT_FIELD
 from taskhier.domains.soccer.sim.interface import TICK
 from taskhier.domains.soccer.sim.vision import Sighting

@@ -3,36 +3,34 @@
 The body is kinematic, not a physics engine. Every tick :meth:`RobotBody.step` advances the
 joint servos (:meth:`JointState.advance`) and then works out where the legs have put the body.
 
-**Legs.** Each leg is a planar sagittal chain (thigh :data:`THIGH`, tibia :data:`TIBIA`, ankle
-joint :data:`ANKLE_HEIGHT` above the sole) with hip, knee and ankle pitch, hung
-:data:`HIP_OFFSET_Y` to the side of the pelvis centre. Hip roll swings that plane sideways
-(the ankle moves by its vertical extent × sin(roll)). ``LHipYawPitch`` (the one motor both hips
-share) yaws the whole leg about the vertical through the hip; a positive angle turns both toes
-inwards: the left foot by −angle, the right by +angle. Simplifications: the yaw-pitch axis is
-treated as a pure yaw axis with gain 1 (the real axis is tilted 45°, so a real foot yaws by
-about 0.7 of the angle and pitches a little); the torso stays upright; ankle pitch and ankle
-roll are taken to keep the sole flat on the ground, so they do not change where a foot is
-(:func:`foot_position` ignores them). The pelvis is lower when the legs are bent.
+**Legs.** Where the joints put the feet is the Nao's leg kinematics
+(:mod:`~taskhier.domains.soccer.nao.kinematics`): planar sagittal chains hung beside the
+pelvis, swung sideways by hip roll and yawed by the shared ``LHipYawPitch``; ankle pitch and
+roll keep the soles flat, the torso stays upright, and the pelvis is lower when the legs are
+bent.
 
 **Stance.** The longer leg bears the weight; both legs do when their vertical extents differ
-by less than :data:`LIFT_THRESHOLD` (5 mm), with the load moving linearly from one to the
-other across that band. A weight-bearing foot is meant to stay where it is on the ground, so
-when its position relative to the pelvis changes, the pelvis moves the other way: bending the
-stance hip walks the body forward, its hip roll side-steps it, the yaw-pitch joint turns it.
-Two bearing feet contribute in proportion to their load, so feet that slide against each other
-with the weight shared (a shuffle) cancel out: **a leg motion that never lifts a foot moves the
-body almost nowhere.** The feet do not grip perfectly: the body gets only :data:`SLIP` (0.9) of
-the motion a perfectly planted foot would give, the rest is the foot sliding; rUNSWift's
-odometry was about 0.9 of the commanded step for the same reason.
+by less than 5 mm (:func:`~taskhier.domains.soccer.nao.support.load_share`). A weight-bearing
+foot is meant to stay where it is on the ground, so when its position relative to the pelvis
+changes, the pelvis moves the other way
+(:func:`~taskhier.domains.soccer.nao.support.support_motion`): bending the stance hip walks
+the body forward, its hip roll side-steps it, the yaw-pitch joint turns it. Two bearing feet
+contribute in proportion to their load, so feet that slide against each other with the weight
+shared (a shuffle) cancel out: **a leg motion that never lifts a foot moves the body almost
+nowhere.** The feet do not grip perfectly: the body gets only ``slip`` (by default
+:data:`~taskhier.domains.soccer.nao.sway.SLIP`, 0.9) of the motion a perfectly planted foot
+would give, the rest is the foot sliding; rUNSWift's odometry was about 0.9 of the commanded
+step for the same reason.
 
 **Sway.** The centre of pressure (COP) on the ground is a damped second-order follower of the
 pelvis's ground point (in both ground axes, in the world frame): a phenomenological stand-in
 for the upper body rocking on compliant joints over the feet. Its natural period,
-:data:`SWAY_PERIOD` = 0.76 s, is one full left–right rock, i.e. two steps of the rUNSWift
-0.38 s step cycle, so hip-roll rocking in time with the walk is resonantly amplified (×1/(2ζ)
-with damping ζ = :data:`SWAY_DAMPING`) and lags the pelvis by a quarter rock. Quasi-static
-motion leaves the COP under the pelvis. Pushes and collisions below their fall thresholds kick
-the COP's velocity.
+:data:`~taskhier.domains.soccer.nao.sway.SWAY_PERIOD` = 0.76 s, is one full left–right rock,
+i.e. two steps of the rUNSWift 0.38 s step cycle, so hip-roll rocking in time with the walk is
+resonantly amplified (×1/(2ζ) with damping ζ =
+:data:`~taskhier.domains.soccer.nao.sway.SWAY_DAMPING`) and lags the pelvis by a quarter
+rock; the walk is tuned to these numbers. Quasi-static motion leaves the COP under the pelvis.
+Pushes and collisions below their fall thresholds kick the COP's velocity.
 
 **Foot sensors.** The robot's weight (:data:`MASS` × g) is split between the bearing feet by
 where the COP lies between them (all on the one foot in single support), and within a foot by
@@ -51,8 +49,8 @@ robot knocked sideways is taken to roll onto one or the other). A fallen robot's
 ``"front"`` or ``"back"``; it no longer moves, whatever its joints do; its foot sensors read 0;
 its IMU tilts to ±90° pitch over :data:`FALL_TIME`.
 
-**Getting up.** :data:`GETUP_FRONT` and :data:`GETUP_BACK` are keyframed joint trajectories
-(:func:`getup_trajectory`, :func:`interpolate`). After landing, the body checks the *measured*
+**Getting up.** The Nao's get-ups are keyframed joint trajectories
+(:mod:`~taskhier.domains.soccer.nao.getup`). After landing, the body checks the *measured*
 joint angles against the keyframes of the trajectory matching its fall, in order: keyframe k
 counts as reached on the first tick when every joint except the two head joints (free for
 looking around) is within :data:`GETUP_TOLERANCE` of it, and only after keyframe k − 1. Once
@@ -61,35 +59,28 @@ all are reached, the robot stands again (``fallen`` becomes ``None``) on the fir
 :data:`GETUP_MIN_FRACTION` of the trajectory's time from keyframe 1 to the last has passed
 since keyframe 1 was reached. So only the matching trajectory, played through to its end,
 stands the robot up, and never much sooner than the trajectory lasts; played so fast that the
-servos (:data:`~taskhier.domains.soccer.sim.joints.MAX_SPEED`) lag its keyframes, or stopped
+servos (:data:`~taskhier.domains.soccer.nao.joints.MAX_SPEED`) lag its keyframes, or stopped
 halfway, it does not. The robot stands where it fell. A walk generator in use before the fall
 should be reset before walking again.
 """
 
 from __future__ import annotations
 
-import itertools
 import math
-from collections.abc import Mapping, Sequence
 from typing import Final, Literal
 
 import numpy as np
-import numpy.typing as npt
 
-from taskhier.domains.soccer.sim.joints import HIGH, INDEX, JOINTS, LOW, FloatArray, JointState
-
-Leg = Literal["L", "R"]
-FallSide = Literal["front", "back"]
-Keyframes = list[tuple[float, dict[str, float]]]
+from taskhier.domains.soccer.nao.fall import FallSide
+from taskhier.domains.soccer.nao.getup import GETUP_BACK, GETUP_FRONT
+from taskhier.domains.soccer.nao.joints import HIGH, INDEX, JOINTS, LOW, FloatArray
+from taskhier.domains.soccer.nao.keyframes import Keyframes
+from taskhier.domains.soccer.nao.kinematics import HIP_OFFSET_Y, LEG_LENGTH, Leg, stance_of
+from taskhier.domains.soccer.nao.support import load_share, support_motion
+from taskhier.domains.soccer.nao.sway import SLIP, SWAY_DAMPING, SWAY_OMEGA
+from taskhier.domains.soccer.sim.joints import JointState
 
 # --- geometry -----------------------------------------------------------------------------
-
-THIGH: Final = 0.100
-TIBIA: Final = 0.1029
-ANKLE_HEIGHT: Final = 0.04519
-HIP_OFFSET_Y: Final = 0.05
-#: Vertical hip-to-sole extent of a straight leg.
-LEG_LENGTH: Final = THIGH + TIBIA + ANKLE_HEIGHT
 
 SOLE_LENGTH: Final = 0.16
 SOLE_WIDTH: Final = 0.088
@@ -117,13 +108,6 @@ FSR_MAX: Final = 25.0
 G: Final = 9.81
 MASS: Final = 4.5
 WEIGHT: Final = MASS * G
-LIFT_THRESHOLD: Final = 0.005
-SLIP: Final = 0.9
-#: The rUNSWift fast walk's step cycle: one support phase, s.
-STEP_CYCLE: Final = 0.38
-SWAY_PERIOD: Final = 2.0 * STEP_CYCLE
-SWAY_OMEGA: Final = 2.0 * math.pi / SWAY_PERIOD
-SWAY_DAMPING: Final = 0.4
 FALL_MARGIN: Final = 0.005
 FALL_TIME: Final = 0.5
 PUSH_FALL_FORCE: Final = 25.0
@@ -139,234 +123,12 @@ GETUP_TOLERANCE: Final = 0.15
 GETUP_MIN_FRACTION: Final = 0.8
 
 _I_HYP: Final = INDEX["LHipYawPitch"]
-_I_LROLL: Final = INDEX["LHipRoll"]
-_I_LPITCH: Final = INDEX["LHipPitch"]
-_I_LKNEE: Final = INDEX["LKneePitch"]
-_I_RROLL: Final = INDEX["RHipRoll"]
-_I_RPITCH: Final = INDEX["RHipPitch"]
-_I_RKNEE: Final = INDEX["RKneePitch"]
 
 _HALF_X: Final = SOLE_LENGTH / 2.0 + FALL_MARGIN
 _HALF_Y: Final = SOLE_WIDTH / 2.0 + FALL_MARGIN
 
 
-# --- kinematics ---------------------------------------------------------------------------
-
-
-def _leg_fk(
-    hip_y: float, yaw: float, roll: float, hip: float, knee: float
-) -> tuple[float, float, float]:
-    """(forward, left, height) of the ankle's ground point relative to the pelvis point."""
-    a2 = hip + knee
-    fwd = -(THIGH * math.sin(hip) + TIBIA * math.sin(a2))
-    ext = THIGH * math.cos(hip) + TIBIA * math.cos(a2)
-    lat = ext * math.sin(roll)
-    c = math.cos(yaw)
-    s = math.sin(yaw)
-    return c * fwd - s * lat, hip_y + s * fwd + c * lat, ext * math.cos(roll) + ANKLE_HEIGHT
-
-
-def _angles(joints: JointState | Mapping[str, float] | npt.ArrayLike) -> list[float]:
-    if isinstance(joints, JointState):
-        values: list[float] = joints.angles.tolist()
-        return values
-    if isinstance(joints, Mapping):
-        out = [0.0] * len(JOINTS)
-        for name, v in joints.items():
-            if name not in INDEX:
-                raise ValueError(f"unknown joint {name!r}")
-            out[INDEX[name]] = float(v)
-        return out
-    arr = np.asarray(joints, dtype=np.float64)
-    if arr.shape != (len(JOINTS),):
-        raise ValueError(f"expected {len(JOINTS)} joint angles, got shape {arr.shape}")
-    values = arr.tolist()
-    return values
-
-
-def foot_position(
-    leg: Leg, joints: JointState | Mapping[str, float] | npt.ArrayLike
-) -> tuple[float, float, float, float]:
-    """Forward kinematics: ``(forward, left, height, yaw)`` of a foot relative to the pelvis.
-
-    ``forward``/``left`` locate the ankle's ground point relative to the pelvis's ground point
-    in the body frame, ``height`` is the leg's vertical extent from the hip to the sole (the
-    pelvis height when this leg bears the weight), ``yaw`` the foot's heading relative to the
-    body. ``joints`` may be a :class:`JointState` (measured angles), a name → angle mapping
-    (missing joints count as 0) or 21 angles in :data:`JOINTS` order.
-    """
-    a = _angles(joints)
-    hyp = a[_I_HYP]
-    if leg == "L":
-        x, y, h = _leg_fk(HIP_OFFSET_Y, -hyp, a[_I_LROLL], a[_I_LPITCH], a[_I_LKNEE])
-        return x, y, h, -hyp
-    if leg == "R":
-        x, y, h = _leg_fk(-HIP_OFFSET_Y, hyp, a[_I_RROLL], a[_I_RPITCH], a[_I_RKNEE])
-        return x, y, h, hyp
-    raise ValueError(f"leg must be 'L' or 'R', got {leg!r}")
-
-
-#: Both feet's ``(forward, left, yaw)`` relative to the pelvis, then the two legs' heights.
-Stance = tuple[float, float, float, float, float, float, float, float]
-
-
-def _stance(a: list[float]) -> Stance:
-    hyp = a[_I_HYP]
-    lx, ly, lh = _leg_fk(HIP_OFFSET_Y, -hyp, a[_I_LROLL], a[_I_LPITCH], a[_I_LKNEE])
-    rx, ry, rh = _leg_fk(-HIP_OFFSET_Y, hyp, a[_I_RROLL], a[_I_RPITCH], a[_I_RKNEE])
-    return lx, ly, -hyp, rx, ry, hyp, lh, rh
-
-
-def leg_stance(joints: JointState | Mapping[str, float] | npt.ArrayLike) -> Stance:
-    """Forward kinematics of both legs at once: each foot's ``(forward, left, yaw)`` relative
-    to the pelvis, then the left and right legs' vertical extents (see :func:`foot_position`)."""
-    return _stance(_angles(joints))
-
-
-def load_share(left_height: float, right_height: float) -> float:
-    """The share of the weight on the left foot: the longer leg bears it, both legs within
-    :data:`LIFT_THRESHOLD` of each other share it linearly."""
-    wl = 0.5 + (left_height - right_height) * (0.5 / LIFT_THRESHOLD)
-    return 0.0 if wl < 0.0 else (1.0 if wl > 1.0 else wl)
-
-
-def support_motion(
-    before: Sequence[float], after: Sequence[float], load_left: float
-) -> tuple[float, float, float]:
-    """How the pelvis moved between two stances if the bearing feet stayed put on the ground:
-    ``(forward, left, turn)`` in the pelvis frame of ``before``, each bearing foot counted by
-    its share of the weight. The body moves by a slipping fraction of this; a robot's
-    odometry estimates it from the same kinematics."""
-    fwd = left = turn = 0.0
-    for offset, share in ((0, load_left), (3, 1.0 - load_left)):
-        if share <= 0.0:
-            continue
-        px, py, pyaw = before[offset], before[offset + 1], before[offset + 2]
-        fx, fy, fyaw = after[offset], after[offset + 1], after[offset + 2]
-        d_yaw = pyaw - fyaw
-        c = math.cos(d_yaw)
-        s = math.sin(d_yaw)
-        fwd += share * (px - (c * fx - s * fy))
-        left += share * (py - (s * fx + c * fy))
-        turn += share * d_yaw
-    return fwd, left, turn
-
-
-# --- get-up trajectories ------------------------------------------------------------------
-
-
-def _pose(
-    *,
-    head: tuple[float, float] = (0.0, 0.0),
-    shoulder_pitch: float = 90.0,
-    shoulder_roll: float = 10.0,
-    elbow_yaw: float = 0.0,
-    elbow_roll: float = -30.0,
-    hyp: float = 0.0,
-    hip_roll: float = 0.0,
-    hip_pitch: float = 0.0,
-    knee: float = 0.0,
-    ankle_pitch: float = 0.0,
-) -> dict[str, float]:
-    """A left–right symmetric pose from left-side angles in degrees (right mirrors rolls/yaws)."""
-    deg = {
-        "HeadYaw": head[0],
-        "HeadPitch": head[1],
-        "LShoulderPitch": shoulder_pitch,
-        "LShoulderRoll": shoulder_roll,
-        "LElbowYaw": elbow_yaw,
-        "LElbowRoll": elbow_roll,
-        "LHipYawPitch": hyp,
-        "LHipRoll": hip_roll,
-        "LHipPitch": hip_pitch,
-        "LKneePitch": knee,
-        "LAnklePitch": ankle_pitch,
-        "LAnkleRoll": -hip_roll,
-        "RHipRoll": -hip_roll,
-        "RHipPitch": hip_pitch,
-        "RKneePitch": knee,
-        "RAnklePitch": ankle_pitch,
-        "RAnkleRoll": hip_roll,
-        "RShoulderPitch": shoulder_pitch,
-        "RShoulderRoll": -shoulder_roll,
-        "RElbowYaw": -elbow_yaw,
-        "RElbowRoll": -elbow_roll,
-    }
-    return {name: math.radians(deg[name]) for name in JOINTS}
-
-
-_STAND_UP = _pose(hip_pitch=-25.0, knee=50.0, ankle_pitch=-25.0)
-
-#: Getting up from lying face down, timed as rUNSWift 2010's getupFront.pos (4.2 s in all):
-#: arms under the chest and legs folding in the first 1.2 s, pushing up onto the feet into a
-#: squat over the next 2 s, rising to the stand in the last 1 s. The poses are ours.
-GETUP_FRONT: Final[Keyframes] = [
-    (0.0, _pose(shoulder_pitch=90.0, elbow_roll=-5.0)),
-    (0.3, _pose(shoulder_pitch=90.0, elbow_roll=-5.0)),
-    (0.8, _pose(shoulder_pitch=0.0, shoulder_roll=25.0, elbow_yaw=-90.0, elbow_roll=-85.0)),
-    (1.5, _pose(shoulder_pitch=-20.0, shoulder_roll=15.0, elbow_yaw=-90.0, elbow_roll=-5.0,
-                hip_pitch=-80.0, knee=115.0, ankle_pitch=-60.0)),
-    (2.4, _pose(shoulder_pitch=35.0, shoulder_roll=30.0, elbow_roll=-5.0,
-                hip_pitch=-85.0, knee=120.0, ankle_pitch=-65.0)),
-    (3.2, _pose(shoulder_pitch=80.0, hip_pitch=-50.0, knee=100.0, ankle_pitch=-50.0)),
-    (4.2, _STAND_UP),
-]  # fmt: skip
-
-#: Getting up from lying on the back (4.0 s): arms reach back, sit up, fold and spread the
-#: legs, push onto the feet into a squat, rise. rUNSWift 2010's getupBack.pos takes 8.2 s;
-#: see docs/soccer.md ("Motions and their sources") for why this one is still shorter.
-#: Timed as rUNSWift 2010's getupBack.pos (8.2 s): our six phases end on its rows'
-#: boundaries at 0.7, 1.4, 2.8, 4.3, 6.2 and 8.2 s.
-GETUP_BACK: Final[Keyframes] = [
-    (0.0, _pose(shoulder_pitch=90.0, elbow_roll=-5.0)),
-    (0.7, _pose(shoulder_pitch=90.0, elbow_roll=-5.0)),
-    (1.4, _pose(shoulder_pitch=119.0, shoulder_roll=5.0, elbow_roll=-5.0, hip_pitch=-50.0)),
-    (2.8, _pose(head=(0.0, 25.0), shoulder_pitch=110.0, shoulder_roll=5.0, elbow_roll=-40.0,
-                hip_pitch=-85.0)),
-    (4.3, _pose(shoulder_pitch=115.0, shoulder_roll=5.0, elbow_roll=-5.0, hyp=-40.0,
-                hip_roll=20.0, hip_pitch=-85.0, knee=120.0, ankle_pitch=-60.0)),
-    (6.2, _pose(shoulder_pitch=60.0, hip_pitch=-80.0, knee=120.0, ankle_pitch=-65.0)),
-    (8.2, _STAND_UP),
-]  # fmt: skip
-
-
-def getup_trajectory(kind: FallSide | str) -> Keyframes:
-    """A copy of the get-up keyframes for lying on the ``"front"`` or the ``"back"``.
-
-    Each keyframe is ``(time in s, {joint: angle in rad})`` covering all 21 joints; play them
-    with :func:`interpolate`.
-    """
-    if kind == "front":
-        frames = GETUP_FRONT
-    elif kind == "back":
-        frames = GETUP_BACK
-    else:
-        raise ValueError(f"get-up kind must be 'front' or 'back', got {kind!r}")
-    return [(t, dict(pose)) for t, pose in frames]
-
-
-def interpolate(frames: Sequence[tuple[float, Mapping[str, float]]], t: float) -> dict[str, float]:
-    """Joint targets at time ``t`` of a keyframe trajectory.
-
-    Between keyframes each joint moves as start + (end − start)(1 − cos(π s))/2, s the fraction
-    of the interval passed; before the first keyframe the first pose, after the last the last.
-    Joints missing from one of the two keyframes keep the other's value.
-    """
-    if not frames:
-        raise ValueError("empty trajectory")
-    if t <= frames[0][0]:
-        return dict(frames[0][1])
-    for (t0, p0), (t1, p1) in itertools.pairwise(frames):
-        if t < t1:
-            s = 0.0 if t1 <= t0 else (t - t0) / (t1 - t0)
-            w = 0.5 - 0.5 * math.cos(math.pi * s)
-            out = dict(p0)
-            for name, v1 in p1.items():
-                v0 = p0.get(name, v1)
-                out[name] = v0 + (v1 - v0) * w
-            return out
-    return dict(frames[-1][1])
-
+# --- get-up check ------------------------------------------------------------------------
 
 #: The joints the get-up check looks at: all but HeadYaw and HeadPitch.
 _GETUP_JOINTS: Final = slice(2, None)
@@ -548,7 +310,7 @@ class RobotBody:
             self._step_fallen(dt, joints.angles)
             return
         a = joints.angles.tolist()
-        stance = _stance(a)
+        stance = stance_of(a)
         lx, ly, _, rx, ry, _, lh, rh = stance
         hyp = a[_I_HYP]
         wl = load_share(lh, rh)

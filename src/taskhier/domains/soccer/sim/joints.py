@@ -1,18 +1,13 @@
-"""The Nao's 21 joints: names, limits and speed-limited position servos.
-
-:data:`JOINTS` lists the joints in rUNSWift's order (the order of the Nao H21 body). There is
-no ``RHipYawPitch``: on the Nao the right hip yaw-pitch is driven by the same motor as
-``LHipYawPitch``. :data:`LIMITS` holds each joint's range in radians, converted from the
-degrees of the Nao V3.2 model.
+"""The Nao's joint servos: speed-limited position control of the 21 joints.
 
 :class:`JointState` is the robot's motor layer. A controller calls :meth:`JointState.command`
-with targets (a mapping from joint names, or an array in :data:`JOINTS` order); targets outside
-a joint's range are clipped to it and counted in :attr:`JointState.clipped`. Each
-:meth:`JointState.advance` moves every measured angle towards its target by at most
-:attr:`JointState.max_speed` × ``dt``: a first-order servo with a velocity limit. The default
-limit, :data:`MAX_SPEED` = 6 rad/s, is in the range of the Nao's joint motors at no load
-(about 5–7 rad/s, depending on motor type and gear ratio); one limit serves every joint, a
-simplification.
+with targets (a mapping from joint names, or an array in
+:data:`~taskhier.domains.soccer.nao.joints.JOINTS` order); targets outside a joint's range
+(:data:`~taskhier.domains.soccer.nao.joints.LIMITS`) are clipped to it and counted in
+:attr:`JointState.clipped`. Each :meth:`JointState.advance` moves every measured angle towards
+its target by at most :attr:`JointState.max_speed` × ``dt``: a first-order servo with a
+velocity limit, by default the Nao's
+:data:`~taskhier.domains.soccer.nao.joints.MAX_SPEED`.
 """
 
 from __future__ import annotations
@@ -20,89 +15,20 @@ from __future__ import annotations
 import math
 from collections import Counter
 from collections.abc import Mapping
-from typing import Final
 
 import numpy as np
 import numpy.typing as npt
 
-FloatArray = npt.NDArray[np.float64]
-
-JOINTS: Final[tuple[str, ...]] = (
-    "HeadYaw",
-    "HeadPitch",
-    "LShoulderPitch",
-    "LShoulderRoll",
-    "LElbowYaw",
-    "LElbowRoll",
-    "LHipYawPitch",
-    "LHipRoll",
-    "LHipPitch",
-    "LKneePitch",
-    "LAnklePitch",
-    "LAnkleRoll",
-    "RHipRoll",
-    "RHipPitch",
-    "RKneePitch",
-    "RAnklePitch",
-    "RAnkleRoll",
-    "RShoulderPitch",
-    "RShoulderRoll",
-    "RElbowYaw",
-    "RElbowRoll",
+from taskhier.domains.soccer.nao.joints import (
+    HIGH,
+    INDEX,
+    JOINTS,
+    LOW,
+    MAX_SPEED,
+    N_JOINTS,
+    FloatArray,
+    joint_index,
 )
-
-#: Number of joints.
-N_JOINTS: Final = len(JOINTS)
-
-#: Joint name → index into :data:`JOINTS` (and into :attr:`JointState.angles`).
-INDEX: Final[dict[str, int]] = {name: i for i, name in enumerate(JOINTS)}
-
-_LIMITS_DEG: Final[dict[str, tuple[float, float]]] = {
-    "HeadYaw": (-119.5, 119.5),
-    "HeadPitch": (-38.5, 29.5),
-    "LShoulderPitch": (-119.5, 119.5),
-    "LShoulderRoll": (0.5, 94.5),
-    "LElbowYaw": (-119.5, 119.5),
-    "LElbowRoll": (-89.5, -0.5),
-    "LHipYawPitch": (-65.62, 42.44),
-    "LHipRoll": (-21.74, 45.29),
-    "LHipPitch": (-88.0, 27.73),
-    "LKneePitch": (-5.29, 121.04),
-    "LAnklePitch": (-68.15, 52.86),
-    "LAnkleRoll": (-22.79, 44.06),
-    "RHipRoll": (-45.29, 21.74),
-    "RHipPitch": (-88.0, 27.73),
-    "RKneePitch": (-5.29, 121.04),
-    "RAnklePitch": (-67.97, 53.40),
-    "RAnkleRoll": (-44.06, 22.79),
-    "RShoulderPitch": (-119.5, 119.5),
-    "RShoulderRoll": (-94.5, -0.5),
-    "RElbowYaw": (-119.5, 119.5),
-    "RElbowRoll": (0.5, 89.5),
-}
-
-#: Joint name → (low, high) in radians.
-LIMITS: Final[dict[str, tuple[float, float]]] = {
-    name: (math.radians(_LIMITS_DEG[name][0]), math.radians(_LIMITS_DEG[name][1]))
-    for name in JOINTS
-}
-
-#: Lower and upper limits as arrays in :data:`JOINTS` order.
-LOW: Final[FloatArray] = np.array([LIMITS[n][0] for n in JOINTS], dtype=np.float64)
-HIGH: Final[FloatArray] = np.array([LIMITS[n][1] for n in JOINTS], dtype=np.float64)
-LOW.setflags(write=False)
-HIGH.setflags(write=False)
-
-#: Default maximum joint speed (rad/s), the same for every joint.
-MAX_SPEED: Final = 6.0
-
-
-def joint_index(name: str) -> int:
-    """The index of joint ``name`` in :data:`JOINTS`; :class:`ValueError` naming it if unknown."""
-    try:
-        return INDEX[name]
-    except KeyError:
-        raise ValueError(f"unknown joint {name!r}") from None
 
 
 class JointState:

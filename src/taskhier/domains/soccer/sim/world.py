@@ -35,11 +35,13 @@ import numpy as np
 from taskhier.domains.soccer.gamecontroller.broadcaster import PACKET_PERIOD, packet_due
 from taskhier.domains.soccer.gamecontroller.controller import GameController, MatchRules
 from taskhier.domains.soccer.gamecontroller.protocol import GameState, GoalColour, Penalty, encode
+from taskhier.domains.soccer.nao.gait import stand_pose
+from taskhier.domains.soccer.nao.kinematics import leg_stance
 from taskhier.domains.soccer.nao.places import DEFENDING, KICKOFF, RETURN_HEADING, START_X
+from taskhier.domains.soccer.nao.sway import STEP_CYCLE
 from taskhier.domains.soccer.sim.ball import Ball, Obstacle
-from taskhier.domains.soccer.sim.body import STEP_CYCLE, RobotBody, leg_stance
+from taskhier.domains.soccer.sim.body import RobotBody
 from taskhier.domains.soccer.sim.field import DEFAULT_FIELD, BallEvent, FieldGeometry
-from taskhier.domains.soccer.sim.gait import stand_pose
 from taskhier.domains.soccer.sim.interface import TICK, JointCommand, SensorFrame
 from taskhier.domains.soccer.sim.joints import JointState
 from taskhier.domains.soccer.sim.profile import WorldProfile, profile_named

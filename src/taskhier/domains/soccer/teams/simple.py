@@ -4,9 +4,10 @@ Each robot's controller is a taskhier task-hierarchy run by an :class:`~taskhier
 polling mode, one engine tick per :class:`SensorFrame` (100 Hz). Around the engine,
 :class:`SimpleRobot` keeps what a Nao's lower layers would: a :class:`GameStateReceiver` fed
 with the frame's GameController packets, a small :class:`WorldModel` (ball and goal), a
-:class:`FallDetector` on the IMU and the walk generator (:class:`~.gait.Walk`). Each tick it
-puts what it knows in the engine's sensors, ticks the engine, and merges the effector values
-of the primitive leaves (joint-group dicts) into one :class:`JointCommand`.
+:class:`FallDetector` on the IMU and the walk generator
+(:class:`~taskhier.domains.soccer.nao.gait.Walk`). Each tick it puts what it knows in the
+engine's sensors, ticks the engine, and merges the effector values of the primitive leaves
+(joint-group dicts) into one :class:`JointCommand`.
 
 The hierarchy (⊗ concurrent; every module decides every tick, as polling does)::
 
@@ -21,8 +22,9 @@ The hierarchy (⊗ concurrent; every module decides every tick, as polling does)
                              └─ Kick      wind the walk down, then play the kick keyframes
 
 Every leaf is a :class:`~taskhier.Primitive` whose value is a function of its module's state:
-the leg leaves tick the one :class:`~.gait.Walk` (whose state thus persists across ticks and
-modules; only one leg leaf runs per tick, which the engine checks) or read keyframes.
+the leg leaves tick the one :class:`~taskhier.domains.soccer.nao.gait.Walk` (whose state thus
+persists across ticks and modules; only one leg leaf runs per tick, which the engine checks)
+or read keyframes.
 
 Effectors are joint groups: ``"head"``, ``"arms"`` and ``"legs"``, each a dict of joint
 targets. Perception flows up through blocks: ``Robot`` reads ``GetUp``'s block (is a get-up
@@ -36,7 +38,7 @@ from __future__ import annotations
 import math
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass
-from typing import Any, Final, Literal
+from typing import Any, Final
 
 from taskhier.core.actions import Concurrent, Invoke, Primitive
 from taskhier.core.exits import Exit
@@ -46,31 +48,21 @@ from taskhier.domains.soccer.gamecontroller.protocol import GameState
 from taskhier.domains.soccer.gamecontroller.receiver import GameStateReceiver
 from taskhier.domains.soccer.nao.camera import choose_camera
 from taskhier.domains.soccer.nao.colours import Ends, attacked_colour
-from taskhier.domains.soccer.nao.fall import FallDetector
+from taskhier.domains.soccer.nao.fall import FallDetector, FallSide
+from taskhier.domains.soccer.nao.gait import Walk, stand_pose
+from taskhier.domains.soccer.nao.getup import getup_trajectory
+from taskhier.domains.soccer.nao.joints import ARM_JOINTS, HEAD_JOINTS, LEG_JOINTS, LIMITS
+from taskhier.domains.soccer.nao.keyframes import MotionPlayer, duration, interpolate
+from taskhier.domains.soccer.nao.kicks import KICK_LEFT, KICK_RIGHT
+from taskhier.domains.soccer.nao.kinematics import Leg, foot_position
 from taskhier.domains.soccer.nao.odometry import Odometer
 from taskhier.domains.soccer.nao.places import RETURN_HEADING
 from taskhier.domains.soccer.nao.robots import SeenRobots
-from taskhier.domains.soccer.sim.body import (
-    FallSide,
-    foot_position,
-    getup_trajectory,
-    interpolate,
-)
+from taskhier.domains.soccer.nao.walk_limits import MAX_FORWARD, MAX_TURN
 from taskhier.domains.soccer.sim.field import DEFAULT_FIELD
-from taskhier.domains.soccer.sim.gait import (
-    LEG_JOINTS,
-    MAX_FORWARD,
-    MAX_TURN,
-    Walk,
-    stand_pose,
-)
 from taskhier.domains.soccer.sim.interface import TICK, JointCommand, SensorFrame
-from taskhier.domains.soccer.sim.joints import LIMITS
-from taskhier.domains.soccer.teams.motions import KICK_LEFT, KICK_RIGHT, MotionPlayer, duration
 from taskhier.execution.engine import Engine
 from taskhier.execution.instance import Instance
-
-Leg = Literal["L", "R"]
 
 SENSORS: Final = (
     "time",
@@ -140,8 +132,6 @@ ARMS: Final[dict[str, float]] = {
     name: v for name, v in _STAND_POSE.items() if "Shoulder" in name or "Elbow" in name
 }
 HEAD_CENTRE: Final[dict[str, float]] = {"HeadYaw": 0.0, "HeadPitch": 0.0}
-_HEAD_JOINTS: Final = ("HeadYaw", "HeadPitch")
-_ARM_JOINTS: Final = tuple(ARMS)
 
 
 def _clip(v: float, lo: float, hi: float) -> float:
@@ -655,8 +645,8 @@ def build_hierarchy(walk: Walk) -> Hierarchy:
         partition=lambda s: s.busy,
         actions=(
             Concurrent(
-                Primitive("head", lambda s: _pick(s.pose, _HEAD_JOINTS), name="head=getup"),
-                Primitive("arms", lambda s: _pick(s.pose, _ARM_JOINTS), name="arms=getup"),
+                Primitive("head", lambda s: _pick(s.pose, HEAD_JOINTS), name="head=getup"),
+                Primitive("arms", lambda s: _pick(s.pose, ARM_JOINTS), name="arms=getup"),
                 Primitive("legs", lambda s: _pick(s.pose, LEG_JOINTS), name="legs=getup"),
                 name="getup",
             ),

@@ -1,15 +1,11 @@
-"""Keyframe motions for the simulated Nao: a kick, and a player for any keyframe list.
+"""The Nao's kick: keyframes for a forward kick with either foot, built from foot positions.
 
-A motion is a list of ``(time in s, {joint: angle in rad})`` keyframes, the format of
-:func:`~taskhier.domains.soccer.sim.body.getup_trajectory`; between keyframes the joints move
-as :func:`~taskhier.domains.soccer.sim.body.interpolate` says (a half-cosine per interval).
-
-**The kick** (:func:`kick_motion`, :data:`KICK_RIGHT`, :data:`KICK_LEFT`) is timed and shaped
-after rUNSWift 2010's forward kick (the SlowWalk kick of ``SlowWalkGenerator.cpp``, the one
-used in competition; docs/soccer.md, "Motions and their sources"). It is built from *foot
+A kick is a keyframe list (:mod:`~taskhier.domains.soccer.nao.keyframes`). It is timed and
+shaped after rUNSWift 2010's forward kick (the SlowWalk kick of ``SlowWalkGenerator.cpp``, the
+one used in competition; docs/soccer.md, "Motions and their sources"), and built from *foot
 positions* relative to the pelvis, turned into joint angles by
-:func:`~taskhier.domains.soccer.sim.gait.leg_ik`, so that it respects the body model of
-:mod:`taskhier.domains.soccer.sim.body`:
+:func:`~taskhier.domains.soccer.nao.kinematics.leg_ik`, so that it respects the body model
+(:mod:`~taskhier.domains.soccer.nao.support`, :mod:`taskhier.domains.soccer.sim.body`):
 
 1. *shift* (0.8 s): both feet move sideways together under the hips, putting the pelvis (and
    the centre of pressure) over the support foot, still in double support;
@@ -22,7 +18,7 @@ positions* relative to the pelvis, turned into joint angles by
 5. *hold* (0.1 s), *return* (0.14 s) under the hip, *down* (0.6 s), and *shift back* (1.2 s).
 
 Where a phase is quicker than the hip and knee servos
-(:data:`~taskhier.domains.soccer.sim.joints.MAX_SPEED`) can follow, it is lengthened to the
+(:data:`~taskhier.domains.soccer.nao.joints.MAX_SPEED`) can follow, it is lengthened to the
 shortest they can, in whole 10 ms ticks: at full power the strike takes 0.19 s (the
 source's 0.12 s would need about 9 rad/s of the hip) and the return 0.24 s, so the whole kick
 lasts 3.77 s (the source's: 3.6 s at full power, 4.1 s at the softest; ours 4.2 s there).
@@ -31,28 +27,18 @@ lift-off (keyframe :data:`KICK_LIFTED`) to touch-down (:data:`KICK_LANDED`) the 
 kept at least :data:`KICK_CLEARANCE` shorter than the support leg, along the interpolation too
 (checked when the motion is built), well beyond the body's 5 mm load-sharing band; the support
 foot does not move relative to the pelvis then.
-
-:class:`MotionPlayer` plays a keyframe list against a clock: start it at a time, ask for the
-targets at later times, and whether it has finished.
 """
 
 from __future__ import annotations
 
-import itertools
 import math
-from collections.abc import Mapping, Sequence
-from typing import Final, Literal
+from collections.abc import Mapping
+from typing import Final
 
-from taskhier.domains.soccer.sim.body import (
-    HIP_OFFSET_Y,
-    Keyframes,
-    foot_position,
-    interpolate,
-)
-from taskhier.domains.soccer.sim.gait import STAND_HEIGHT, leg_ik
-from taskhier.domains.soccer.sim.joints import MAX_SPEED
-
-Leg = Literal["L", "R"]
+from taskhier.domains.soccer.nao.gait import STAND_HEIGHT
+from taskhier.domains.soccer.nao.joints import MAX_SPEED
+from taskhier.domains.soccer.nao.keyframes import Keyframes, interpolate
+from taskhier.domains.soccer.nao.kinematics import HIP_OFFSET_Y, Leg, foot_position, leg_ik
 
 #: Sideways shift of both feet (m) that puts the pelvis over the support foot's sole centre.
 KICK_SHIFT: Final = HIP_OFFSET_Y + 0.005
@@ -173,74 +159,3 @@ def _check_clearance(frames: Keyframes, leg: Leg) -> None:
 #: The full-power kick with the right foot (standing on the left) and with the left foot.
 KICK_RIGHT: Final[Keyframes] = kick_motion("R")
 KICK_LEFT: Final[Keyframes] = kick_motion("L")
-
-
-def duration(frames: Sequence[tuple[float, Mapping[str, float]]]) -> float:
-    """How long a keyframe list lasts: the time of its last keyframe (0 if empty)."""
-    return frames[-1][0] if frames else 0.0
-
-
-def peak_joint_speed(frames: Sequence[tuple[float, Mapping[str, float]]]) -> float:
-    """The fastest any joint moves (rad/s) when the keyframes are played as interpolated.
-
-    A half-cosine from a to b over T peaks at π/2 · |b − a| / T; compare with the servos'
-    :data:`~taskhier.domains.soccer.sim.joints.MAX_SPEED` to see whether they can follow.
-    """
-    fastest = 0.0
-    for (t0, p0), (t1, p1) in itertools.pairwise(frames):
-        if t1 <= t0:
-            continue
-        for name, v1 in p1.items():
-            v0 = p0.get(name, v1)
-            fastest = max(fastest, 0.5 * math.pi * abs(v1 - v0) / (t1 - t0))
-    return fastest
-
-
-class MotionPlayer:
-    """Plays one keyframe list at a time against the caller's clock.
-
-    ``start(frames, now)`` begins a motion; ``targets(now)`` gives the joint targets at that
-    time (the first pose before the start, the last after the end); ``done(now)`` says whether
-    it has played to its end; ``stop()`` forgets it.
-    """
-
-    __slots__ = ("duration", "frames", "started")
-
-    def __init__(self) -> None:
-        self.frames: Keyframes = []
-        self.started: float | None = None
-        self.duration = 0.0
-
-    @property
-    def playing(self) -> bool:
-        """Whether a motion has been started (and not stopped)."""
-        return self.started is not None
-
-    def start(self, frames: Sequence[tuple[float, Mapping[str, float]]], now: float) -> None:
-        """Begin playing ``frames`` at time ``now``; time 0 of the motion is ``now``."""
-        if not frames:
-            raise ValueError("empty motion")
-        self.frames = [(t, dict(pose)) for t, pose in frames]
-        self.started = float(now)
-        self.duration = duration(self.frames)
-
-    def elapsed(self, now: float) -> float:
-        """Seconds since the start (0 when nothing is playing)."""
-        return 0.0 if self.started is None else now - self.started
-
-    def targets(self, now: float) -> dict[str, float]:
-        """The joint targets of the motion at ``now``."""
-        if self.started is None:
-            raise RuntimeError("no motion is playing")
-        return interpolate(self.frames, now - self.started)
-
-    def done(self, now: float) -> bool:
-        """True once the motion has played to its last keyframe (or none was started)."""
-        # (a nanosecond of slack: 10.0 + 3.77 - 10.0 is a hair short of 3.77 in floating point)
-        return self.started is None or now - self.started >= self.duration - 1e-9
-
-    def stop(self) -> None:
-        """Forget the motion."""
-        self.frames = []
-        self.started = None
-        self.duration = 0.0

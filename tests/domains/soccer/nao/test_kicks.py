@@ -7,18 +7,26 @@ import math
 
 import pytest
 
-from taskhier.domains.soccer.sim.ball import Ball
-from taskhier.domains.soccer.sim.body import RobotBody, interpolate
-from taskhier.domains.soccer.sim.gait import stand_pose
-from taskhier.domains.soccer.sim.joints import MAX_SPEED, JointState
-from taskhier.domains.soccer.sim.world import FOOT_RADIUS
-from taskhier.domains.soccer.teams.motions import (
+from taskhier.domains.soccer.nao.gait import STAND_HEIGHT, Stand, stand_pose
+from taskhier.domains.soccer.nao.joints import MAX_SPEED
+from taskhier.domains.soccer.nao.keyframes import duration, interpolate
+from taskhier.domains.soccer.nao.kicks import (
+    KICK_BACK,
+    KICK_CLEARANCE,
+    KICK_LANDED,
+    KICK_LEFT,
+    KICK_LIFTED,
     KICK_PHASES,
+    KICK_REACH,
     KICK_RIGHT,
-    duration,
     kick_motion,
     strike_time,
 )
+from taskhier.domains.soccer.nao.kinematics import foot_position
+from taskhier.domains.soccer.sim.ball import Ball
+from taskhier.domains.soccer.sim.body import RobotBody
+from taskhier.domains.soccer.sim.joints import JointState
+from taskhier.domains.soccer.sim.world import FOOT_RADIUS
 from taskhier.domains.soccer.teams.simple import KICK_X
 
 DT = 0.01
@@ -87,3 +95,29 @@ def test_the_body_kicks_through_the_kick_spot_at_speed_and_stays_up() -> None:
     assert 1.0 < full < 2.0
     _, soft = kick_on_body(0.2)
     assert 0.3 < soft < 0.7 * full  # a softer kick: the same swing, slower
+
+
+@pytest.mark.parametrize("leg", ["L", "R"])
+def test_kick_motion_keeps_the_support_leg_the_longer_one(leg: str) -> None:
+    frames = kick_motion(leg)  # type: ignore[arg-type]
+    assert frames == (KICK_LEFT if leg == "L" else KICK_RIGHT)
+    assert frames[0][1] == pytest.approx(Stand().targets())
+    assert frames[-1][1] == pytest.approx(Stand().targets())
+    support = "R" if leg == "L" else "L"
+    gaps = []
+    reach = []
+    for i in range(round(duration(frames) / DT) + 1):
+        pose = interpolate(frames, i * DT)
+        s_fwd, _, s_h, _ = foot_position(support, pose)  # type: ignore[arg-type]
+        k_fwd, _, k_h, _ = foot_position(leg, pose)  # type: ignore[arg-type]
+        assert s_h == pytest.approx(STAND_HEIGHT, abs=3e-3)  # (2 mm higher mid-shift)
+        assert s_fwd == pytest.approx(0.0, abs=1e-3)  # and its foot under the hip
+        gaps.append(s_h - k_h)
+        reach.append(k_fwd)
+    assert min(reach) == pytest.approx(KICK_BACK) and max(reach) == pytest.approx(KICK_REACH)
+    # From lift-off to touch-down the kicking leg is KICK_CLEARANCE shorter or more.
+    up, down = (round(frames[k][0] / DT) for k in (KICK_LIFTED, KICK_LANDED))
+    assert min(gaps[up : down + 1]) >= KICK_CLEARANCE - 1e-9
+    assert min(gaps) > -1e-9  # and it is never the longer one
+    with pytest.raises(ValueError):
+        kick_motion("X")  # type: ignore[arg-type]

@@ -1,4 +1,4 @@
-"""The joint-level gaits: inverse kinematics, the stand and the rUNSWift-style walk."""
+"""The joint-level gaits: the stand and the rUNSWift-style walk, alone and moving a body."""
 
 from __future__ import annotations
 
@@ -6,64 +6,20 @@ import itertools
 import math
 
 import pytest
-from hypothesis import given, settings
-from hypothesis import strategies as st
 
-from taskhier.domains.soccer.sim.body import HIP_OFFSET_Y, STEP_CYCLE, RobotBody, foot_position
-from taskhier.domains.soccer.sim.gait import (
-    LEG_JOINTS,
-    LIFT_HEIGHT,
-    MAX_FORWARD,
-    MAX_LEFT,
-    MAX_TURN,
-    POWER_SAFE_TURN,
-    STAND_HEIGHT,
-    Stand,
-    Walk,
-    forward_limit,
-    leg_ik,
-    leg_targets,
-    limit_command,
-    planar_ik,
-    stand_pose,
-)
-from taskhier.domains.soccer.sim.joints import JOINTS, LIMITS, JointState
+from taskhier.domains.soccer.nao.gait import LIFT_HEIGHT, STAND_HEIGHT, Stand, Walk, stand_pose
+from taskhier.domains.soccer.nao.joints import JOINTS, LEG_JOINTS, LIMITS
+from taskhier.domains.soccer.nao.kinematics import HIP_OFFSET_Y, foot_position, leg_targets
+from taskhier.domains.soccer.nao.sway import STEP_CYCLE
+from taskhier.domains.soccer.nao.walk_limits import MAX_FORWARD, MAX_LEFT, MAX_TURN
+from taskhier.domains.soccer.sim.body import RobotBody
+from taskhier.domains.soccer.sim.joints import JointState
 
 DT = 0.01
 
 
 def feet(targets: dict[str, float]) -> tuple[tuple[float, ...], tuple[float, ...]]:
     return foot_position("L", targets), foot_position("R", targets)
-
-
-def test_planar_ik_keeps_the_sole_flat_and_reaches_the_target() -> None:
-    hip, knee, ankle = planar_ik(0.03, 0.17)
-    assert hip + knee + ankle == pytest.approx(0.0)
-    assert knee > 0.0
-    x = -(0.100 * math.sin(hip) + 0.1029 * math.sin(hip + knee))
-    z = 0.100 * math.cos(hip) + 0.1029 * math.cos(hip + knee)
-    assert (x, z) == pytest.approx((0.03, 0.17))
-    # Out of reach: the leg straightens towards the target.
-    hip, knee, _ = planar_ik(0.0, 0.5)
-    assert knee == pytest.approx(0.0, abs=1e-3) and hip == pytest.approx(0.0, abs=1e-3)
-
-
-@settings(max_examples=60, deadline=None)
-@given(
-    leg=st.sampled_from(["L", "R"]),
-    forward=st.floats(-0.06, 0.06),
-    left=st.floats(-0.03, 0.03),
-    lift=st.floats(0.0, 0.04),
-    yaw=st.floats(-0.3, 0.3),
-)
-def test_leg_ik_inverts_foot_position(
-    leg: str, forward: float, left: float, lift: float, yaw: float
-) -> None:
-    side = HIP_OFFSET_Y if leg == "L" else -HIP_OFFSET_Y
-    angles = leg_ik(leg, forward, side + left, STAND_HEIGHT - lift, yaw)  # type: ignore[arg-type]
-    got = foot_position(leg, angles)  # type: ignore[arg-type]
-    assert got == pytest.approx((forward, side + left, STAND_HEIGHT - lift, yaw), abs=1e-9)
-    assert angles["LHipYawPitch"] == pytest.approx(-yaw if leg == "L" else yaw)
 
 
 def test_stand_bends_the_knees_with_the_feet_under_the_hips() -> None:
@@ -88,7 +44,7 @@ def test_walk_with_no_command_stands() -> None:
 def run_walk(
     walk: Walk, seconds: float, forward: float = 0.0, left: float = 0.0, turn: float = 0.0
 ) -> list[tuple[float, str, int, dict[str, float]]]:
-    out = []
+    out: list[tuple[float, str, int, dict[str, float]]] = []
     for _ in range(round(seconds / DT)):
         targets = walk.tick(DT, forward, left, turn)
         out.append((walk.phase, walk.stance, walk.step_count, targets))
@@ -199,44 +155,13 @@ def test_the_walks_feet_through_per_leg_targets_give_the_same_joints_as_its_tick
         assert legs == joints
 
 
-# --- limits and power, from the 2010 fast walk ---------------------------------------------
-
-
-def test_the_limits_are_the_2010_fast_walks() -> None:
-    assert (MAX_FORWARD, MAX_LEFT, MAX_TURN) == (0.06, 0.03, 0.35)
-    assert limit_command(0.2, -0.2, 0.9) == (0.06, -0.03, 0.35)
-    # Power mode from 0.5: the forward limit is power x 100 mm (below 60 mm at 0.5, as there).
-    assert [forward_limit(p) for p in (0.0, 0.49, 0.5, 0.8, 1.0)] == pytest.approx(
-        [0.06, 0.06, 0.05, 0.08, 0.10]
-    )
-    assert limit_command(0.2, 0.0, 0.0, 1.0) == pytest.approx((0.10, 0.0, 0.0))
-    with pytest.raises(ValueError, match="walk power"):
-        limit_command(0.05, 0.0, 0.0, 1.5)
-
-
-def test_combined_commands_are_scaled_by_their_shares() -> None:
-    # Power mode: forward and left shares add up to 2, each is scaled by its share over 2.
-    assert limit_command(0.10, 0.03, 0.0, 1.0) == pytest.approx((0.05, 0.015, 0.0))
-    assert limit_command(0.05, 0.0, 0.1, 1.0) == pytest.approx((0.05, 0.0, 0.1))  # turn free
-    # Normal mode scales beyond 1.3 (turn counted) only when asked to.
-    assert limit_command(0.06, 0.0, 0.35) == (0.06, 0.0, 0.35)
-    assert limit_command(0.06, 0.0, 0.35, combined=True) == pytest.approx((0.03, 0.0, 0.175))
-    assert limit_command(0.06, 0.0, 0.1, combined=True) == pytest.approx((0.06, 0.0, 0.1))
+def test_the_walk_scales_combined_commands_only_when_asked() -> None:
     walk = Walk(combined_limit=True)
     run_walk(walk, 3.0, 0.06, 0.0, 0.35)
     assert walk.command == pytest.approx((0.03, 0.0, 0.175))
-
-
-def test_power_mode_slows_down_before_a_sharp_turn() -> None:
-    # At full stride a 0.3 rad turn is only safe at 100/3 * (3.8 - 2.4) mm = 46.7 mm.
-    f, _, t = limit_command(0.10, 0.0, 0.3, 1.0, current=(0.10, 0.0, 0.0))
-    assert (f, t) == pytest.approx((0.1 / 3 * 1.4, 0.3))
-    # ...and while it is faster than is safe for the turn it makes, the turn is held back.
-    f, _, t = limit_command(0.10, 0.0, 0.3, 1.0, current=(0.10, 0.0, 0.2))
-    assert t == POWER_SAFE_TURN
-    assert limit_command(0.10, 0.0, 0.3, 1.0, current=(0.04, 0.0, 0.3)) == pytest.approx(
-        (0.10, 0.0, 0.3)
-    )
+    plain = Walk()
+    run_walk(plain, 3.0, 0.06, 0.0, 0.35)
+    assert plain.command == pytest.approx((0.06, 0.0, 0.35))
 
 
 def walk_body(

@@ -1,0 +1,210 @@
+"""The Nao's legs: forward kinematics (where the joints put the feet) and inverse kinematics
+(the joints that put a foot somewhere), as the controllers and the simulated body share them.
+
+Each leg is a planar sagittal chain (thigh :data:`THIGH`, tibia :data:`TIBIA`, ankle joint
+:data:`ANKLE_HEIGHT` above the sole) with hip, knee and ankle pitch, hung :data:`HIP_OFFSET_Y`
+to the side of the pelvis centre. Hip roll swings that plane sideways (the ankle moves by its
+vertical extent × sin(roll)). ``LHipYawPitch`` (the one motor both hips share) yaws the whole
+leg about the vertical through the hip; a positive angle turns both toes inwards: the left
+foot by −angle, the right by +angle. Simplifications: the yaw-pitch axis is treated as a pure
+yaw axis with gain 1 (the real axis is tilted 45°, so a real foot yaws by about 0.7 of the
+angle and pitches a little); the torso stays upright; ankle pitch and ankle roll are taken to
+keep the sole flat on the ground, so they do not change where a foot is (:func:`foot_position`
+ignores them). The pelvis is lower when the legs are bent.
+
+:func:`leg_ik` inverts :func:`foot_position`; :func:`planar_ik` is its sagittal core (hip,
+knee and ankle pitch for an ankle position, sole kept flat).
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Mapping, Sequence
+from typing import Final, Literal
+
+import numpy.typing as npt
+
+from taskhier.domains.soccer.nao.joints import INDEX, joint_angles
+
+Leg = Literal["L", "R"]
+
+THIGH: Final = 0.100
+TIBIA: Final = 0.1029
+ANKLE_HEIGHT: Final = 0.04519
+HIP_OFFSET_Y: Final = 0.05
+#: Vertical hip-to-sole extent of a straight leg.
+LEG_LENGTH: Final = THIGH + TIBIA + ANKLE_HEIGHT
+
+_I_HYP: Final = INDEX["LHipYawPitch"]
+_I_LROLL: Final = INDEX["LHipRoll"]
+_I_LPITCH: Final = INDEX["LHipPitch"]
+_I_LKNEE: Final = INDEX["LKneePitch"]
+_I_RROLL: Final = INDEX["RHipRoll"]
+_I_RPITCH: Final = INDEX["RHipPitch"]
+_I_RKNEE: Final = INDEX["RKneePitch"]
+
+_REACH: Final = THIGH + TIBIA
+
+# --- forward kinematics -------------------------------------------------------------------
+
+
+def _leg_fk(
+    hip_y: float, yaw: float, roll: float, hip: float, knee: float
+) -> tuple[float, float, float]:
+    """(forward, left, height) of the ankle's ground point relative to the pelvis point."""
+    a2 = hip + knee
+    fwd = -(THIGH * math.sin(hip) + TIBIA * math.sin(a2))
+    ext = THIGH * math.cos(hip) + TIBIA * math.cos(a2)
+    lat = ext * math.sin(roll)
+    c = math.cos(yaw)
+    s = math.sin(yaw)
+    return c * fwd - s * lat, hip_y + s * fwd + c * lat, ext * math.cos(roll) + ANKLE_HEIGHT
+
+
+def foot_position(
+    leg: Leg, joints: Mapping[str, float] | npt.ArrayLike
+) -> tuple[float, float, float, float]:
+    """Forward kinematics: ``(forward, left, height, yaw)`` of a foot relative to the pelvis.
+
+    ``forward``/``left`` locate the ankle's ground point relative to the pelvis's ground point
+    in the body frame, ``height`` is the leg's vertical extent from the hip to the sole (the
+    pelvis height when this leg bears the weight), ``yaw`` the foot's heading relative to the
+    body. ``joints`` may be a name → angle mapping (missing joints count as 0) or 21 angles in
+    :data:`~taskhier.domains.soccer.nao.joints.JOINTS` order (e.g. measured ones).
+    """
+    a = joint_angles(joints)
+    hyp = a[_I_HYP]
+    if leg == "L":
+        x, y, h = _leg_fk(HIP_OFFSET_Y, -hyp, a[_I_LROLL], a[_I_LPITCH], a[_I_LKNEE])
+        return x, y, h, -hyp
+    if leg == "R":
+        x, y, h = _leg_fk(-HIP_OFFSET_Y, hyp, a[_I_RROLL], a[_I_RPITCH], a[_I_RKNEE])
+        return x, y, h, hyp
+    raise ValueError(f"leg must be 'L' or 'R', got {leg!r}")
+
+
+#: Both feet's ``(forward, left, yaw)`` relative to the pelvis, then the two legs' heights.
+Stance = tuple[float, float, float, float, float, float, float, float]
+
+
+def stance_of(angles: Sequence[float]) -> Stance:
+    """:func:`leg_stance` of 21 angles already in
+    :data:`~taskhier.domains.soccer.nao.joints.JOINTS` order (the body's per-tick fast path)."""
+    hyp = angles[_I_HYP]
+    lx, ly, lh = _leg_fk(HIP_OFFSET_Y, -hyp, angles[_I_LROLL], angles[_I_LPITCH], angles[_I_LKNEE])
+    rx, ry, rh = _leg_fk(-HIP_OFFSET_Y, hyp, angles[_I_RROLL], angles[_I_RPITCH], angles[_I_RKNEE])
+    return lx, ly, -hyp, rx, ry, hyp, lh, rh
+
+
+def leg_stance(joints: Mapping[str, float] | npt.ArrayLike) -> Stance:
+    """Forward kinematics of both legs at once: each foot's ``(forward, left, yaw)`` relative
+    to the pelvis, then the left and right legs' vertical extents (see :func:`foot_position`)."""
+    return stance_of(joint_angles(joints))
+
+
+# --- inverse kinematics -------------------------------------------------------------------
+
+
+def planar_ik(forward: float, extent: float) -> tuple[float, float, float]:
+    """``(hip_pitch, knee_pitch, ankle_pitch)`` putting the ankle ``forward`` of and ``extent``
+    below the hip in the leg's plane, with the sole parallel to the torso.
+
+    Out-of-reach targets are moved onto the reachable ring along the hip–ankle line.
+    """
+    d = math.hypot(forward, extent)
+    d = min(max(d, abs(THIGH - TIBIA) + 1e-9), _REACH - 1e-9)
+    cos_knee = (d * d - THIGH * THIGH - TIBIA * TIBIA) / (2.0 * THIGH * TIBIA)
+    knee = math.acos(min(1.0, max(-1.0, cos_knee)))
+    cos_beta = (THIGH * THIGH + d * d - TIBIA * TIBIA) / (2.0 * THIGH * d)
+    beta = math.acos(min(1.0, max(-1.0, cos_beta)))
+    hip = math.atan2(-forward, extent) - beta
+    return hip, knee, -(hip + knee)
+
+
+def leg_ik(
+    leg: Leg, forward: float, left: float, height: float, yaw: float = 0.0
+) -> dict[str, float]:
+    """Joint angles putting a foot at ``(forward, left, height, yaw)`` relative to the pelvis.
+
+    The inverse of :func:`foot_position`: ``forward`` and ``left`` locate the ankle's ground
+    point relative to the pelvis's, ``height`` is the hip-to-sole vertical extent and ``yaw``
+    the foot's heading relative to the body. Returns that leg's HipRoll, HipPitch, KneePitch,
+    AnklePitch, AnkleRoll and the ``LHipYawPitch`` the yaw needs (−yaw for the left foot, +yaw
+    for the right: the motor is shared, so both feet cannot be yawed independently).
+    """
+    if leg == "L":
+        hip_y = HIP_OFFSET_Y
+        hyp = -yaw
+    elif leg == "R":
+        hip_y = -HIP_OFFSET_Y
+        hyp = yaw
+    else:
+        raise ValueError(f"leg must be 'L' or 'R', got {leg!r}")
+    roll, hip, knee, ankle = _leg_angles(forward, left - hip_y, height, yaw)
+    return {
+        "LHipYawPitch": hyp,
+        f"{leg}HipRoll": roll,
+        f"{leg}HipPitch": hip,
+        f"{leg}KneePitch": knee,
+        f"{leg}AnklePitch": ankle,
+        f"{leg}AnkleRoll": -roll,
+    }
+
+
+def _leg_angles(
+    dx: float, dy: float, height: float, yaw: float
+) -> tuple[float, float, float, float]:
+    """(roll, hip pitch, knee, ankle pitch) for an ankle offset from the hip point."""
+    c = math.cos(yaw)
+    s = math.sin(yaw)
+    f = c * dx + s * dy
+    lat = -s * dx + c * dy
+    hz = height - ANKLE_HEIGHT
+    roll = math.atan2(lat, hz)
+    hip, knee, ankle = planar_ik(f, math.hypot(lat, hz))
+    return roll, hip, knee, ankle
+
+
+def leg_targets(leg: Leg, dx: float, dy: float, height: float, hyp: float) -> dict[str, float]:
+    """One leg's joint targets for its ankle at ``(dx, dy)`` from its hip point and ``height``
+    below it, with the shared hip yaw-pitch at ``hyp``; the left leg also commands that motor
+    (``LHipYawPitch``, which turns the left foot by −hyp and the right by +hyp)."""
+    roll, hip, knee, ankle = _leg_angles(dx, dy, height, -hyp if leg == "L" else hyp)
+    targets = {
+        f"{leg}HipRoll": roll,
+        f"{leg}HipPitch": hip,
+        f"{leg}KneePitch": knee,
+        f"{leg}AnklePitch": ankle,
+        f"{leg}AnkleRoll": -roll,
+    }
+    if leg == "L":
+        targets["LHipYawPitch"] = hyp
+    return targets
+
+
+def legs_targets(
+    lx: float,
+    ly: float,
+    lh: float,
+    rx: float,
+    ry: float,
+    rh: float,
+    hyp: float,
+) -> dict[str, float]:
+    """Both legs' joint targets for their ankles at ``(lx, ly)`` and ``(rx, ry)`` from their
+    hip points, ``lh`` and ``rh`` below them, with the shared hip yaw-pitch at ``hyp``."""
+    lroll, lhip, lknee, lank = _leg_angles(lx, ly, lh, -hyp)
+    rroll, rhip, rknee, rank = _leg_angles(rx, ry, rh, hyp)
+    return {
+        "LHipYawPitch": hyp,
+        "LHipRoll": lroll,
+        "LHipPitch": lhip,
+        "LKneePitch": lknee,
+        "LAnklePitch": lank,
+        "LAnkleRoll": -lroll,
+        "RHipRoll": rroll,
+        "RHipPitch": rhip,
+        "RKneePitch": rknee,
+        "RAnklePitch": rank,
+        "RAnkleRoll": -rroll,
+    }

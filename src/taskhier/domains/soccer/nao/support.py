@@ -1,0 +1,48 @@
+"""Which foot bears a Nao's weight, and how the pelvis moves over the bearing feet.
+
+The longer leg bears the weight; both legs do when their vertical extents differ by less than
+:data:`LIFT_THRESHOLD` (5 mm), with the load moving linearly from one to the other across that
+band (:func:`load_share`). A bearing foot is meant to stay where it is on the ground, so when
+its position relative to the pelvis changes, the pelvis moves the other way
+(:func:`support_motion`). The simulated body moves by these rules (less its feet's slip), and a
+robot's odometry estimates its motion by the same ones from its measured joints.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+from typing import Final
+
+#: Height difference (m) of the legs below which both share the weight.
+LIFT_THRESHOLD: Final = 0.005
+
+
+def load_share(left_height: float, right_height: float) -> float:
+    """The share of the weight on the left foot: the longer leg bears it, both legs within
+    :data:`LIFT_THRESHOLD` of each other share it linearly."""
+    wl = 0.5 + (left_height - right_height) * (0.5 / LIFT_THRESHOLD)
+    return 0.0 if wl < 0.0 else (1.0 if wl > 1.0 else wl)
+
+
+def support_motion(
+    before: Sequence[float], after: Sequence[float], load_left: float
+) -> tuple[float, float, float]:
+    """How the pelvis moved between two stances (see
+    :data:`~taskhier.domains.soccer.nao.kinematics.Stance`) if the bearing feet stayed put on
+    the ground: ``(forward, left, turn)`` in the pelvis frame of ``before``, each bearing foot
+    counted by its share of the weight. The body moves by a slipping fraction of this; a
+    robot's odometry estimates it from the same kinematics."""
+    fwd = left = turn = 0.0
+    for offset, share in ((0, load_left), (3, 1.0 - load_left)):
+        if share <= 0.0:
+            continue
+        px, py, pyaw = before[offset], before[offset + 1], before[offset + 2]
+        fx, fy, fyaw = after[offset], after[offset + 1], after[offset + 2]
+        d_yaw = pyaw - fyaw
+        c = math.cos(d_yaw)
+        s = math.sin(d_yaw)
+        fwd += share * (px - (c * fx - s * fy))
+        left += share * (py - (s * fx + c * fy))
+        turn += share * d_yaw
+    return fwd, left, turn
