@@ -10,6 +10,7 @@ import pytest
 from taskhier.domains.soccer.nao.gait import STAND_HEIGHT, Stand, stand_pose
 from taskhier.domains.soccer.nao.joints import MAX_SPEED
 from taskhier.domains.soccer.nao.keyframes import duration, interpolate
+from taskhier.domains.soccer.nao.kick_spot import KICK_X
 from taskhier.domains.soccer.nao.kicks import (
     KICK_BACK,
     KICK_CLEARANCE,
@@ -27,7 +28,6 @@ from taskhier.domains.soccer.sim.ball import Ball
 from taskhier.domains.soccer.sim.body import RobotBody
 from taskhier.domains.soccer.sim.joints import JointState
 from taskhier.domains.soccer.sim.world import FOOT_RADIUS
-from taskhier.domains.soccer.teams.simple import KICK_X
 
 DT = 0.01
 

@@ -27,6 +27,7 @@ from taskhier.domains.soccer.nao.gait import Stand, stand_pose
 from taskhier.domains.soccer.nao.getup import GETUP_BACK, GETUP_FRONT
 from taskhier.domains.soccer.nao.joints import LEG_JOINTS
 from taskhier.domains.soccer.nao.keyframes import Keyframes, MotionPlayer, duration, interpolate
+from taskhier.domains.soccer.nao.kick_spot import KICK_X, KICK_Y
 from taskhier.domains.soccer.nao.kicks import KICK_LEFT, KICK_RIGHT
 from taskhier.domains.soccer.sim.ball import Ball
 from taskhier.domains.soccer.sim.body import RobotBody
@@ -34,7 +35,6 @@ from taskhier.domains.soccer.sim.interface import TICK, JointCommand, SensorFram
 from taskhier.domains.soccer.sim.joints import JointState
 from taskhier.domains.soccer.sim.vision import Noise, Sighting, Vision, WorldObject
 from taskhier.domains.soccer.teams import SimpleRobot, SimpleTeam
-from taskhier.domains.soccer.teams.simple import KICK_X, KICK_Y
 
 TEAM = 7
 OTHER = 8

@@ -41,6 +41,16 @@ from taskhier.core.actions import Action, Concurrent, Invoke, Sequential
 from taskhier.core.exits import Exit
 from taskhier.core.hierarchy import Hierarchy
 from taskhier.core.module import Module
+from taskhier.domains.soccer.nao.approach import (
+    SEARCH_TURN,
+    approach_command,
+    circle_command,
+    should_circle,
+)
+from taskhier.domains.soccer.nao.avoid import avoid_command, blocked, should_avoid
+from taskhier.domains.soccer.nao.geometry import clip, wrap
+from taskhier.domains.soccer.nao.head import HEAD_CENTRE, head_targets, scan_targets
+from taskhier.domains.soccer.nao.kick_spot import kickable, kicking_leg
 from taskhier.domains.soccer.nao.kinematics import Leg
 from taskhier.domains.soccer.nao.walk_limits import MAX_FORWARD, MAX_LEFT, MAX_TURN
 from taskhier.domains.soccer.runswift.motion import (
@@ -61,19 +71,6 @@ from taskhier.domains.soccer.runswift.perception import (
     obstacles,
 )
 from taskhier.domains.soccer.sim.field import DEFAULT_FIELD
-from taskhier.domains.soccer.teams.simple import (
-    AVOID_CLEAR,
-    AVOID_DISTANCE,
-    HEAD_CENTRE,
-    LEG_SWITCH,
-    approach_command,
-    avoid_command,
-    blocked,
-    circle_command,
-    head_targets,
-    kickable,
-    scan_targets,
-)
 from taskhier.execution.instance import Instance
 from taskhier.perception import BallTracker, PoseEstimate
 from taskhier.policies import ROLE_CONSTANTS, DecisionTree, role_tree
@@ -103,14 +100,11 @@ KICKING: Final = ("ready", "kick")
 APPROACH_TIME: Final = 8.0
 #: The longest look for goal posts (s); it ends sooner as soon as the localiser is localised.
 LOCALISE_MAX: Final = 2.0
-CIRCLE_START: Final = 0.6
-CIRCLE_STOP: Final = 0.25
-CIRCLE_NEAR: Final = 0.45
+#: Nearer the ball than this (m) the walk slows down.
 SLOW_NEAR: Final = 0.8
 #: Within this distance of the ball (m) the striker contests it instead of stepping round
 #: the robots there.
 CONTEST: Final = 0.6
-SEARCH_TURN: Final = 0.3
 #: The goalie's zone, from the field geometry: from its goal line out to the penalty mark,
 #: as wide as the penalty box (1.825 m × 2.25 m on the 2010 field). The goalie goes for a ball
 #: inside it and gives up when the ball is more than ZONE_MARGIN (m) outside it.
@@ -143,14 +137,6 @@ else: stand  [waiting]
 """The player module's policy: how it reacts to its game state (paper §III)."""
 
 
-def _clip(v: float, lo: float, hi: float) -> float:
-    return lo if v < lo else hi if v > hi else v
-
-
-def _wrap(a: float) -> float:
-    return math.remainder(a, 2.0 * math.pi)
-
-
 def to_robot(pose: PoseEstimate, x: float, y: float) -> tuple[float, float]:
     """A field point in the robot's frame (x ahead, y left)."""
     dx, dy = x - pose.x, y - pose.y
@@ -177,16 +163,16 @@ def walk_to_command(
     far, then step onto it and turn to its heading."""
     dx, dy = to_robot(pose, target[0], target[1])
     distance = math.hypot(dx, dy)
-    turn_left = _wrap(target[2] - pose.theta)
+    turn_left = wrap(target[2] - pose.theta)
     if distance > 0.3:
         aim = math.atan2(dy, dx)
-        speed = _clip(1.0 - abs(aim) / 0.9, 0.0, 1.0) * _clip(distance / 0.5, 0.3, 1.0)
-        return MAX_FORWARD * speed, 0.0, _clip(0.8 * aim, -MAX_TURN, MAX_TURN), False
+        speed = clip(1.0 - abs(aim) / 0.9, 0.0, 1.0) * clip(distance / 0.5, 0.3, 1.0)
+        return MAX_FORWARD * speed, 0.0, clip(0.8 * aim, -MAX_TURN, MAX_TURN), False
     if distance < 0.12 and abs(turn_left) < 0.3:
         return 0.0, 0.0, 0.0, True
-    forward = _clip(0.5 * dx, -0.03, 0.03)
-    left = _clip(0.5 * dy, -MAX_LEFT, MAX_LEFT)
-    return forward, left, _clip(0.5 * turn_left, -MAX_TURN, MAX_TURN), False
+    forward = clip(0.5 * dx, -0.03, 0.03)
+    left = clip(0.5 * dy, -MAX_LEFT, MAX_LEFT)
+    return forward, left, clip(0.5 * turn_left, -MAX_TURN, MAX_TURN), False
 
 
 # --- states -------------------------------------------------------------------------------
@@ -246,10 +232,7 @@ class _LegChoice:
 
     def update(self, ball: Ball) -> Leg:
         """The kicking foot follows the ball's side, with a dead band against dithering."""
-        if ball.feet_y > LEG_SWITCH:
-            self.leg = "L"
-        elif ball.feet_y < -LEG_SWITCH:
-            self.leg = "R"
+        self.leg = kicking_leg(self.leg, ball.feet_y)
         return self.leg
 
 
@@ -476,14 +459,11 @@ def build_hierarchy(
         m: _LegChoice, b: Ball, p: PoseEstimate, attack: float, near: Obstacle
     ) -> BodyState:
         leg = m.update(b)
-        m.avoiding = b.distance > CONTEST and blocked(
-            near, AVOID_CLEAR if m.avoiding else AVOID_DISTANCE
-        )
+        m.avoiding = b.distance > CONTEST and should_avoid(m.avoiding, near)
         if m.avoiding and near is not None:
             return BodyState("avoid", *avoid_command(near))
         goal = goal_bearing(p, attack)
-        close = b.distance < CIRCLE_NEAR + (0.25 if m.circling else 0.0)
-        m.circling = close and abs(goal) > (CIRCLE_STOP if m.circling else CIRCLE_START)
+        m.circling = should_circle(m.circling, b.distance, goal)
         if m.circling:
             return BodyState("circle", *circle_command(b.distance, b.bearing, goal))
         forward, left, turn = approach_command(b.feet_x, b.feet_y, leg, goal)
@@ -611,8 +591,8 @@ def build_hierarchy(
             return -attack * 1.0, 0.0, 0.0 if attack > 0 else math.pi
         bx, by = to_field(p, b.estimate.x, b.estimate.y)
         side = -1.0 if by > 0 else 1.0
-        x = _clip(bx - attack * SUPPORT_BEHIND, -_GOAL_X + 0.5, _GOAL_X - 0.5)
-        y = _clip(
+        x = clip(bx - attack * SUPPORT_BEHIND, -_GOAL_X + 0.5, _GOAL_X - 0.5)
+        y = clip(
             by + side * SUPPORT_SIDE,
             -DEFAULT_FIELD.half_width + 0.3,
             DEFAULT_FIELD.half_width - 0.3,
@@ -666,10 +646,10 @@ def build_hierarchy(
         bx, by = to_field(p, b.estimate.x, b.estimate.y)
         shot = crossing(b, p, line)
         if shot is not None and abs(shot) <= 0.5 * DEFAULT_FIELD.goal_width + ZONE_MARGIN:
-            y = _clip(shot, -GOAL_COVER, GOAL_COVER)
+            y = clip(shot, -GOAL_COVER, GOAL_COVER)
         else:
             shot = None
-            y = _clip(0.4 * by, -GOAL_COVER, GOAL_COVER)
+            y = clip(0.4 * by, -GOAL_COVER, GOAL_COVER)
         target = (line, y, heading)
         if m.intercepting:
             m.intercepting = shot is None and in_zone(bx, by, attack, ZONE_MARGIN)

@@ -46,19 +46,29 @@ from taskhier.core.hierarchy import Hierarchy
 from taskhier.core.module import Module
 from taskhier.domains.soccer.gamecontroller.protocol import GameState
 from taskhier.domains.soccer.gamecontroller.receiver import GameStateReceiver
+from taskhier.domains.soccer.nao.approach import (
+    SEARCH_TURN,
+    approach_command,
+    circle_command,
+    should_circle,
+)
+from taskhier.domains.soccer.nao.avoid import avoid_command, should_avoid
 from taskhier.domains.soccer.nao.camera import choose_camera
 from taskhier.domains.soccer.nao.colours import Ends, attacked_colour
 from taskhier.domains.soccer.nao.fall import FallDetector, FallSide
 from taskhier.domains.soccer.nao.gait import Walk, stand_pose
+from taskhier.domains.soccer.nao.geometry import clip, wrap
 from taskhier.domains.soccer.nao.getup import getup_trajectory
-from taskhier.domains.soccer.nao.joints import ARM_JOINTS, HEAD_JOINTS, LEG_JOINTS, LIMITS
+from taskhier.domains.soccer.nao.head import HEAD_CENTRE, head_targets, scan_targets
+from taskhier.domains.soccer.nao.joints import ARM_JOINTS, HEAD_JOINTS, LEG_JOINTS
 from taskhier.domains.soccer.nao.keyframes import MotionPlayer, duration, interpolate
+from taskhier.domains.soccer.nao.kick_spot import kickable, kicking_leg
 from taskhier.domains.soccer.nao.kicks import KICK_LEFT, KICK_RIGHT
 from taskhier.domains.soccer.nao.kinematics import Leg, foot_position
 from taskhier.domains.soccer.nao.odometry import Odometer
 from taskhier.domains.soccer.nao.places import RETURN_HEADING
 from taskhier.domains.soccer.nao.robots import SeenRobots
-from taskhier.domains.soccer.nao.walk_limits import MAX_FORWARD, MAX_TURN
+from taskhier.domains.soccer.nao.walk_limits import MAX_TURN
 from taskhier.domains.soccer.sim.field import DEFAULT_FIELD
 from taskhier.domains.soccer.sim.interface import TICK, JointCommand, SensorFrame
 from taskhier.execution.engine import Engine
@@ -87,59 +97,20 @@ POST_GAIN: Final = 0.3
 POST_MEMORY: Final = 5.0
 _GOAL_HALF: Final = DEFAULT_FIELD.goal_width / 2.0
 
-#: Where the ball should be for a kick, relative to the point midway between the feet:
-#: KICK_X ahead, KICK_Y to the kicking foot's side (where the kick's shifted foot swings).
-KICK_X: Final = 0.14
-KICK_Y: Final = 0.055
-#: Tolerances of that spot: ahead between KICK_X - KICK_BEHIND and KICK_X + KICK_AHEAD.
-KICK_BEHIND: Final = 0.02
-KICK_AHEAD: Final = 0.035
-KICK_SIDE: Final = 0.025
-#: A kick decided on goes ahead if the ball is still within the tolerances × this after the
-#: walk has stopped (hysteresis against aborting on noise).
+#: A kick decided on goes ahead if the ball is still within the kick spot's tolerances × this
+#: after the walk has stopped (hysteresis against aborting on noise).
 KICK_SLACK: Final = 1.6
-#: The kicking foot changes when the ball is this far (m) to the other side of the middle.
-LEG_SWITCH: Final = 0.02
-#: Near the ball, walk round it when the goal is more than this off the heading (rad)...
-CIRCLE_START: Final = 0.6
-#: ...until it is within this.
-CIRCLE_STOP: Final = 0.25
-CIRCLE_NEAR: Final = 0.45
-CIRCLE_RADIUS: Final = 0.25
-SEARCH_TURN: Final = 0.3
-#: A robot seen within this distance (m, centre to centre; robots touch at 0.2) and bearing
-#: (rad) is stepped away from; sightings of robots are kept this long (s).
-AVOID_DISTANCE: Final = 0.33
-AVOID_CLEAR: Final = 0.42
-AVOID_BEARING: Final = 1.3
-OBSTACLE_MEMORY: Final = 5.0
-
-#: The team's side step (m per step): below the walk's 30 mm limit, which sideways through
-#: other robots fells twice as many (simple v simple, 2 × 120 s: 22 falls against 12).
-SIDE_STEP: Final = 0.02
+#: The simple team remembers the robots it saw this long (s), moved with its odometry. The
+#: rUNSWift team's perception keeps them 2 s (``runswift.perception.OBSTACLE_MEMORY``): each
+#: team's own choice, made when it was written and never tuned against the other's.
+SIMPLE_OBSTACLE_MEMORY: Final = 5.0
 #: In READY a robot turns to face the attack direction until it is within this (rad).
 FACE_TOLERANCE: Final = 0.15
-
-
-_YAW_LIMIT: Final = 1.9
-_PITCH_LOW, _PITCH_HIGH = LIMITS["HeadPitch"]
-_CAMERA_HEIGHT: Final = 0.48
-_TOP_TILT: Final = math.radians(1.2)
-_BOTTOM_TILT: Final = math.radians(40.0)
 
 _STAND_POSE: Final = stand_pose()
 ARMS: Final[dict[str, float]] = {
     name: v for name, v in _STAND_POSE.items() if "Shoulder" in name or "Elbow" in name
 }
-HEAD_CENTRE: Final[dict[str, float]] = {"HeadYaw": 0.0, "HeadPitch": 0.0}
-
-
-def _clip(v: float, lo: float, hi: float) -> float:
-    return lo if v < lo else hi if v > hi else v
-
-
-def _wrap(a: float) -> float:
-    return math.remainder(a, 2.0 * math.pi)
 
 
 # --- perception around the engine ---------------------------------------------------------
@@ -193,7 +164,7 @@ class WorldModel:
         self.post_y = [0.0, 0.0]
         self.post_seen: list[float | None] = [None, None]
         #: Robots seen lately, moved with the odometry.
-        self.obstacles = SeenRobots(OBSTACLE_MEMORY)
+        self.obstacles = SeenRobots(SIMPLE_OBSTACLE_MEMORY)
 
     def update(self, frame: SensorFrame, odometry: tuple[float, float, float]) -> None:
         """Take one frame: this tick's odometry, joint angles (for the feet) and sightings."""
@@ -218,7 +189,7 @@ class WorldModel:
                 px[i] = c * x + s * y
                 py[i] = -s * x + c * y
             self.obstacles.move(forward, left, turn)
-            self.heading = _wrap(self.heading + turn)
+            self.heading = wrap(self.heading + turn)
         if not frame.sightings:
             return
         now = frame.time
@@ -261,7 +232,7 @@ class WorldModel:
 
     def replaced(self, heading: float) -> None:
         """The robot was put somewhere else facing ``heading``: forget what was relative."""
-        self.heading = _wrap(heading)
+        self.heading = wrap(heading)
         self.ball_seen = None
         self.post_seen = [None, None]
         self.obstacles.clear()
@@ -282,7 +253,7 @@ class WorldModel:
 
     def obstacle(self, now: float) -> tuple[float, float] | None:
         """``(distance, bearing)`` of the nearest robot seen in the last
-        :data:`OBSTACLE_MEMORY` s, or None."""
+        :data:`SIMPLE_OBSTACLE_MEMORY` s, or None."""
         return self.obstacles.nearest(now)
 
     def goal_bearing(self, now: float) -> float:
@@ -299,11 +270,11 @@ class WorldModel:
             return math.atan2(
                 py[i] + _GOAL_HALF * math.sin(across), px[i] + _GOAL_HALF * math.cos(across)
             )
-        return _wrap(self.attack - self.heading)
+        return wrap(self.attack - self.heading)
 
     def face_error(self) -> float:
         """How far (rad) the heading estimate is from the attack direction."""
-        return _wrap(self.attack - self.heading)
+        return wrap(self.attack - self.heading)
 
 
 # --- the modules' states ------------------------------------------------------------------
@@ -386,79 +357,6 @@ class _BodyMemory:
 class BodyState:
     choice: str
     leg: Leg
-
-
-def kick_spot_error(x: float, y: float, leg: Leg) -> tuple[float, float]:
-    """How far the ball at ``(x, y)`` (robot frame) is from ``leg``'s kick spot (ahead, left)."""
-    return x - KICK_X, y - (KICK_Y if leg == "L" else -KICK_Y)
-
-
-def kickable(x: float, y: float, leg: Leg, slack: float = 1.0) -> bool:
-    """Whether the ball at ``(x, y)`` is at ``leg``'s kick spot, within the tolerances
-    (widened by the factor ``slack``)."""
-    ex, ey = kick_spot_error(x, y, leg)
-    return -KICK_BEHIND * slack <= ex <= KICK_AHEAD * slack and abs(ey) <= KICK_SIDE * slack
-
-
-def head_targets(distance: float, bearing: float) -> dict[str, float]:
-    """Head angles that look at a ball: yaw at it, pitch so that one camera centres it."""
-    below = math.atan2(_CAMERA_HEIGHT, max(distance, 0.05))
-    tilt = _TOP_TILT if below < math.radians(25.0) else _BOTTOM_TILT
-    return {
-        "HeadYaw": _clip(bearing, -_YAW_LIMIT, _YAW_LIMIT),
-        "HeadPitch": _clip(below - tilt, _PITCH_LOW, _PITCH_HIGH),
-    }
-
-
-def scan_targets(time: float) -> dict[str, float]:
-    """A head sweep: yaw ±1.6 rad every 3 s; pitch between down (the bottom camera sees
-    0.05–0.4 m, the top one 0.4–2.4 m) and level (0.3 m to the horizon) every 6 s."""
-    return {
-        "HeadYaw": 1.6 * math.sin(2.0 * math.pi * time / 3.0),
-        "HeadPitch": 0.25 + 0.25 * math.cos(2.0 * math.pi * time / 6.0),
-    }
-
-
-def approach_command(x: float, y: float, leg: Leg, goal: float) -> tuple[float, float, float]:
-    """``(forward, left, turn)`` per step walking the robot to ``leg``'s kick spot.
-
-    Far (over 0.15 m from the spot): turn towards it (k = 0.8) and walk, slower when it is
-    off to the side and when it is near. Near: step onto it forwards and sideways, turning
-    slowly towards the goal (the side steps keep the ball on the spot meanwhile).
-    """
-    ex, ey = kick_spot_error(x, y, leg)
-    dist = math.hypot(ex, ey)
-    if dist > 0.15 or ex < -0.1:
-        aim = math.atan2(ey, ex)
-        turn = _clip(0.8 * aim, -MAX_TURN, MAX_TURN)
-        heading_ok = _clip(1.0 - abs(aim) / 0.9, 0.0, 1.0)
-        nearness = _clip(dist / 0.3, 0.35, 1.0)
-        return MAX_FORWARD * heading_ok * nearness, 0.0, turn
-    forward = _clip(0.6 * ex, -0.015, 0.04) * _clip(1.0 - abs(ey) / 0.1, 0.0, 1.0)
-    left = _clip(0.7 * ey, -SIDE_STEP, SIDE_STEP)
-    turn = _clip(0.4 * goal, -0.1, 0.1)
-    return forward, left, turn
-
-
-def circle_command(distance: float, bearing: float, goal: float) -> tuple[float, float, float]:
-    """``(forward, left, turn)`` per step walking round the ball towards the goal's side."""
-    left = -math.copysign(SIDE_STEP, goal)
-    forward = _clip(0.4 * (distance - CIRCLE_RADIUS), -0.02, 0.02)
-    turn = _clip(0.8 * bearing - left / max(distance, 0.15), -MAX_TURN, MAX_TURN)
-    return forward, left, turn
-
-
-def avoid_command(obstacle: tuple[float, float]) -> tuple[float, float, float]:
-    """``(forward, left, turn)`` per step stepping back and aside from a robot in front."""
-    distance, bearing = obstacle
-    left = -math.copysign(SIDE_STEP, bearing)
-    forward = -0.02 if distance < AVOID_DISTANCE - 0.05 else 0.0
-    return forward, left, 0.0
-
-
-def blocked(obstacle: tuple[float, float] | None, distance: float = AVOID_DISTANCE) -> bool:
-    """Whether a robot stands within ``distance`` in front or beside."""
-    return obstacle is not None and obstacle[0] < distance and abs(obstacle[1]) < AVOID_BEARING
 
 
 # --- the robot ----------------------------------------------------------------------------
@@ -660,7 +558,7 @@ def build_hierarchy(walk: Walk) -> Hierarchy:
     look = Concurrent(Invoke(head), legs_still, arms, name="stand+look")
     hold = Concurrent(Primitive("head", HEAD_CENTRE, name="head=centre"), legs_still, arms)
     legs_face = Primitive(
-        "legs", walking(lambda s: (0.0, 0.0, _clip(s[2], -MAX_TURN, MAX_TURN))), name="face"
+        "legs", walking(lambda s: (0.0, 0.0, clip(s[2], -MAX_TURN, MAX_TURN))), name="face"
     )
     face = Concurrent(Invoke(head), legs_face, arms, name="face+look")
 
@@ -703,10 +601,7 @@ def build_hierarchy(walk: Walk) -> Hierarchy:
         m: _ApproachMemory, ball: tuple[float, float], age: float, goal: float
     ) -> ApproachState:
         x, y = ball
-        if y > LEG_SWITCH:
-            m.leg = "L"
-        elif y < -LEG_SWITCH:
-            m.leg = "R"
+        m.leg = kicking_leg(m.leg, y)
         forward, left, turn = approach_command(x, y, m.leg, goal)
         ok = age < 0.5 and kickable(x, y, m.leg)
         return ApproachState(x, y, m.leg, ok, forward, left, turn)
@@ -803,16 +698,13 @@ def build_hierarchy(walk: Walk) -> Hierarchy:
         at_spot, leg = spot
         if kicking:  # a kick under way goes on, with its foot
             return BodyState("kick", m.kick_leg)
-        m.avoiding = blocked(obstacle, AVOID_CLEAR if m.avoiding else AVOID_DISTANCE)
+        m.avoiding = should_avoid(m.avoiding, obstacle)
         if m.avoiding:
             return BodyState("avoid", leg)
         if age > BALL_LOST:
             m.circling = False
             return BodyState("search", leg)
-        if m.circling:
-            m.circling = distance < CIRCLE_NEAR + 0.25 and abs(goal) > CIRCLE_STOP
-        else:
-            m.circling = distance < CIRCLE_NEAR and abs(goal) > CIRCLE_START
+        m.circling = should_circle(m.circling, distance, goal)
         if m.circling:
             return BodyState("circle", leg)
         if at_spot:
