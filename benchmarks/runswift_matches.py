@@ -54,7 +54,7 @@ Job = TypeVar("Job")
 Out = TypeVar("Out")
 
 
-# --- shared helpers (also used by runswift_pushes.py and runswift_roles.py) ---------------
+# --- shared helpers (also used by runswift_disturbances.py and runswift_roles.py) ---------
 
 
 def add_match_arguments(parser: argparse.ArgumentParser) -> None:
