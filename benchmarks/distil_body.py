@@ -29,7 +29,7 @@ from taskhier.domains.soccer.gamecontroller.controller import MatchRules
 from taskhier.domains.soccer.gamecontroller.protocol import GameState
 from taskhier.domains.soccer.match import TEAMS, play_match
 from taskhier.domains.soccer.runswift import BEHAVIOUR_PERIOD, RunswiftTeam
-from taskhier.domains.soccer.runswift.behaviour import goal_bearing
+from taskhier.domains.soccer.runswift.geometry import goal_bearing
 from taskhier.domains.soccer.sim.world import World
 from taskhier.execution.engine import Engine
 from taskhier.policies import OneHot, distil

@@ -87,7 +87,7 @@ from taskhier.domains.soccer.gamecontroller.controller import MatchRules
 from taskhier.domains.soccer.gamecontroller.protocol import GameState
 from taskhier.domains.soccer.match import TEAMS, play_match
 from taskhier.domains.soccer.runswift import RunswiftRobot, RunswiftTeam
-from taskhier.domains.soccer.runswift.behaviour import PLAYER_POLICY
+from taskhier.domains.soccer.runswift.player import PLAYER_POLICY
 from taskhier.domains.soccer.sim.disturbances import (
     KINDS,
     TEAM_A,

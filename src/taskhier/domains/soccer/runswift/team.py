@@ -30,13 +30,10 @@ from taskhier.domains.soccer.gamecontroller.protocol import GameState
 from taskhier.domains.soccer.gamecontroller.receiver import GameStateReceiver
 from taskhier.domains.soccer.nao import Ends, FallDetector, choose_camera
 from taskhier.domains.soccer.nao.places import DEFENDING, KICKOFF, RETURN_HEADING, START_X
-from taskhier.domains.soccer.runswift.behaviour import (
-    PLAYER_SENSORS,
-    build_hierarchy,
-    role_distance,
-)
+from taskhier.domains.soccer.runswift.hierarchy import PLAYER_SENSORS, build_hierarchy
 from taskhier.domains.soccer.runswift.motion import Motion
 from taskhier.domains.soccer.runswift.perception import Perception
+from taskhier.domains.soccer.runswift.role import role_distance
 from taskhier.domains.soccer.sim.field import DEFAULT_FIELD
 from taskhier.domains.soccer.sim.interface import JointCommand, SensorFrame
 from taskhier.execution.clock import ManualClock

@@ -18,13 +18,8 @@ import pytest
 from taskhier.domains.soccer.gamecontroller.controller import MatchRules
 from taskhier.domains.soccer.gamecontroller.protocol import GameState
 from taskhier.domains.soccer.match import TEAMS, play_match
-from taskhier.domains.soccer.runswift.behaviour import (
-    GOALIE_LINE,
-    ROLLING_FRICTION,
-    ZONE_DEPTH,
-    build_hierarchy,
-    in_zone,
-)
+from taskhier.domains.soccer.runswift.goalie import GOALIE_LINE, ROLLING_FRICTION
+from taskhier.domains.soccer.runswift.hierarchy import build_hierarchy
 from taskhier.domains.soccer.runswift.team import RunswiftRobot
 from taskhier.domains.soccer.sim.field import DEFAULT_FIELD
 from taskhier.domains.soccer.sim.interface import JointCommand, SensorFrame
@@ -260,13 +255,6 @@ def goalie_events(world: World) -> None:
 def goalie() -> Log:
     rules = MatchRules(halves=1, half_seconds=36.0, ready_seconds=3.0, set_seconds=1.0)
     return play(event=goalie_events, rules=rules, seed=3)
-
-
-def test_the_zone_is_the_area_from_the_goal_line_to_the_penalty_mark() -> None:
-    assert in_zone(OWN_LINE + ZONE_DEPTH - 0.01, 1.1, attack=1.0)
-    assert not in_zone(OWN_LINE + ZONE_DEPTH + 0.01, 0.0, attack=1.0)
-    assert not in_zone(OWN_LINE + 0.5, 1.2, attack=1.0)
-    assert in_zone(-OWN_LINE - 0.5, 0.0, attack=-1.0)
 
 
 def test_the_goalie_steps_to_where_a_shot_will_cross_its_line(goalie: Log) -> None:

@@ -1,0 +1,115 @@
+"""The rUNSWift ``Player``: how a robot reacts to its game state (paper §III), by a decision
+tree over game state, penalty and fall, and ``Situation``, what that tree would choose now.
+
+::
+
+    Player ─┬─ GetUp            fallen
+            ├─ StandStill       penalised
+            ├─ Ready            READY: walk to the kick-off position
+            ├─ Stand            INITIAL, SET, FINISHED: stand, the head tracks the ball
+            └─ Role             PLAYING
+
+Every mode but ``GetUp`` and ``Role`` ends when ``Situation`` changes, and the Role ends on
+it too, so that hierarchical execution, too, follows the game.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Hashable
+from typing import Final, NamedTuple
+
+from taskhier.core.actions import Concurrent, Invoke
+from taskhier.core.exits import Exit
+from taskhier.core.module import Module
+from taskhier.domains.soccer.nao.head import HEAD_CENTRE
+from taskhier.domains.soccer.nao.joints import HEAD_JOINTS
+from taskhier.domains.soccer.runswift.motors import hold
+from taskhier.domains.soccer.runswift.walk import still
+from taskhier.policies import DecisionTree
+
+PLAYER_POLICY: Final = """\
+if getting_up: getup  [fallen]
+elif penalised: stand_still  [penalised]
+elif game_state == 'READY': ready  [ready]
+elif game_state == 'PLAYING': role  [playing]
+else: stand  [waiting]
+"""
+"""The player module's policy: how it reacts to its game state (paper §III)."""
+
+
+class PlayerState(NamedTuple):
+    """What the player reacts to (and the ball's block: reading the tracker every tick keeps
+    the filters integrating the odometry whatever the player does)."""
+
+    game_state: str
+    penalised: bool
+    getting_up: bool
+    ball: str
+
+
+def situation_module() -> Module:
+    """``Situation``: what the player's policy would choose now, a fall counting as getting
+    up; the modes exit when it changes."""
+    player_labels = DecisionTree.parse(PLAYER_POLICY).compile("attrs")
+    return Module(
+        "Situation",
+        inputs=("game_state", "penalised", "fallen"),
+        observe=lambda state, penalised, fallen: player_labels(
+            PlayerState(state.name, penalised, fallen is not None, "")
+        ),
+        doc="the player's mode by its policy: getup, stand_still, ready, role or stand",
+    )
+
+
+def player_module(
+    role: Module,
+    getup: Module,
+    walk: Module,
+    head_track: Module,
+    look_around: Module,
+    walk_to: Module,
+    situation: Module,
+    ball: Module,
+) -> Module:
+    """``Player`` over ``getup``, ``StandStill``, ``Ready``, ``Stand`` and ``role``; the stand
+    and walk-in modes are built here on ``walk``, ``head_track``, ``look_around`` and
+    ``walk_to``, ending when the ``situation`` changes. It reads the ``ball`` tracker too."""
+    stand = Module(
+        "Stand",
+        inputs=(situation,),
+        actions=(Concurrent(Invoke(head_track), still(walk), name="stand⊗look"),),
+        exits=(Exit(lambda mode: mode != "stand"),),
+        doc="stand; the head may move (SET)",
+    )
+    stand_still = Module(
+        "StandStill",
+        inputs=(situation,),
+        actions=(Concurrent(*hold(HEAD_JOINTS, HEAD_CENTRE, "centre"), still(walk), name="still"),),
+        exits=(Exit(lambda mode: mode != "stand_still"),),
+        doc="penalised: stand still, head centred",
+    )
+    ready = Module(
+        "Ready",
+        inputs=("kickoff", situation),
+        actions=(
+            Concurrent(Invoke(look_around), Invoke(walk_to, target=lambda s: s[0]), name="go"),
+        ),
+        exits=(Exit(lambda s: s[1] != "ready"),),
+        doc="READY: walk to the kick-off position, looking around to localise",
+    )
+    modes: dict[Hashable, Invoke] = {
+        "getup": Invoke(getup),
+        "stand_still": Invoke(stand_still),
+        "ready": Invoke(ready),
+        "role": Invoke(role),
+        "stand": Invoke(stand),
+    }
+    player_tree = DecisionTree.parse(PLAYER_POLICY).bind(modes)
+    return Module(
+        "Player",
+        inputs=("game_state", "penalised", "GetUp", ball),
+        observe=lambda state, penalised, busy, b: PlayerState(state.name, penalised, busy, b.block),
+        actions=tuple(modes.values()),
+        policy=player_tree.as_policy(),
+        doc="react to the robot's game state: walk in, stand, play, get up",
+    )

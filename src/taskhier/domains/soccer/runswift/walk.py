@@ -1,0 +1,106 @@
+"""The rUNSWift motion level 7: the walk, alternating the support foot, and how behaviours
+invoke it (with a command from their state every tick, or standing still).
+
+The walk's state is the gait's phase and support foot; its one action is the concurrent
+left-leg ⊗ right-leg (:mod:`.legs`), each leg placing its foot on the sinusoidal path the gait
+gives it. The gait is the robot's (:class:`~.motion.Motion`), so switching from one
+behaviour's walk to another's keeps the step going.
+"""
+
+from __future__ import annotations
+
+from typing import NamedTuple, Protocol
+
+from taskhier.core.actions import Concurrent, Invoke
+from taskhier.core.module import Module
+from taskhier.domains.soccer.nao.gait import FeetTargets
+from taskhier.domains.soccer.nao.kinematics import Leg
+from taskhier.domains.soccer.runswift.legs import leg_module
+from taskhier.domains.soccer.runswift.motion import Motion
+from taskhier.domains.soccer.sim.interface import TICK
+
+
+class WalkState(NamedTuple):
+    """The gait this tick: support foot, phase (0–1) and where the feet go."""
+
+    stance: Leg
+    phase: float
+    feet: FeetTargets
+
+    def __repr__(self) -> str:
+        return f"WalkState(stance={self.stance}, phase={self.phase:.2f})"
+
+
+def _left_foot(s: WalkState) -> tuple[float, float, float, float]:
+    f = s.feet
+    return f[0], f[1], f[2], f[6]
+
+
+def _right_foot(s: WalkState) -> tuple[float, float, float, float]:
+    f = s.feet
+    return f[3], f[4], f[5], f[6]
+
+
+def walk_module() -> Module:
+    """Alternate the support foot, stabilised by the feet's centre of pressure.
+
+    Arguments: ``forward``, ``left`` (m per step), ``turn`` (rad per step) and ``power``
+    (0–1, the fraction of them walked: rUNSWift's power set motor stiffness, which the
+    simulator does not model). Input ``cop``: the coronal centre of pressure from the foot
+    sensors; its zero crossing late in a step starts the next one (the phase reset)."""
+
+    def observe(
+        forward: float, left: float, turn: float, power: float, cop: float | None, motion: Motion
+    ) -> WalkState:
+        gait = motion.gait
+        feet = gait.feet(TICK, forward * power, left * power, turn * power, coronal_cop=cop)
+        return WalkState(gait.stance, gait.phase, feet)
+
+    legs = Concurrent(
+        Invoke(leg_module("L"), foot=_left_foot),
+        Invoke(leg_module("R"), foot=_right_foot),
+        name="left⊗right",
+    )
+    return Module(
+        "Walk",
+        inputs=("@forward", "@left", "@turn", "@power", "cop", "motion"),
+        observe=observe,
+        partition=lambda s: s.stance,
+        actions=(legs,),
+        doc="bipedal walk: support foot alternates, COP feedback resets the phase",
+    )
+
+
+def still(walk: Module, power: float = 1.0) -> Invoke:
+    """Invoke the walk with a zero command: it winds down to a stand and stays there."""
+    return Invoke(walk, forward=0.0, left=0.0, turn=0.0, power=power, name="Walk(stand)")
+
+
+def follow(
+    walk: Module, power: float = 1.0, *, instance: str | None = None, name: str | None = None
+) -> Invoke:
+    """Invoke the walk with the caller's state's ``forward``, ``left`` and ``turn``, every
+    tick (a walk type whose parameters are set by state)."""
+    return Invoke(
+        walk,
+        forward=lambda s: s.forward,
+        left=lambda s: s.left,
+        turn=lambda s: s.turn,
+        power=power,
+        instance=instance,
+        name=name,
+    )
+
+
+class _Command(Protocol):
+    @property
+    def forward(self) -> float: ...
+    @property
+    def left(self) -> float: ...
+    @property
+    def turn(self) -> float: ...
+
+
+def walk_text(s: _Command) -> str:
+    """A walk command for reading: forward and left in cm, turn in rad (per step)."""
+    return f"forward={s.forward * 100:.1f} cm, left={s.left * 100:.1f} cm, turn={s.turn:.2f}"
