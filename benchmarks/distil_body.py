@@ -69,7 +69,7 @@ def log_decisions(seed: int, half_seconds: float) -> list[tuple[dict[str, Any], 
             ball = inst.children["BallTracker"].block
             pose = inst.children["Localiser"].block
             near = inst.children["Obstacles"].block
-            attack = engine.sensors[inst.prefix + "attack"]
+            attack = inst.children["Attack"].block
             variables = {
                 "ball_dist": ball.distance,
                 "ball_bearing": ball.bearing,

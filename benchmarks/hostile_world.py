@@ -61,12 +61,12 @@ def measure(profile: str, seed: int, half_seconds: float) -> dict[str, Any]:
                 continue
             true_ball = _relative(world, robot.name, ball.x, ball.y)
             if robot.team == "A":
-                perception = runswift.robots[robot.player].perception
-                pose = perception.pose_state()
+                own = runswift.robots[robot.player]
+                pose = own.pose()
                 body = robot.body
                 pose_errors.append(math.hypot(pose.x - body.x, pose.y - body.y))
                 heading_errors.append(abs(math.remainder(pose.theta - body.theta, 2 * math.pi)))
-                estimate = perception.ball_state().estimate
+                estimate = own.ball().estimate
                 if estimate.block != "lost":
                     ball_errors["runswift"].append(
                         math.hypot(estimate.x - true_ball[0], estimate.y - true_ball[1])

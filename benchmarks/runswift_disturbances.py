@@ -224,8 +224,8 @@ class Watch:
 
         def informed(world: World) -> bool:
             truth = world.robots[name].penalised
-            receiver = robot.receiver
-            return receiver.state is world.gc.state and receiver.penalised(p) == truth
+            game = robot.game()
+            return game.state is world.gc.state and game.penalised == truth
 
         def heard(world: World) -> bool:
             return all(heard_since(robot, q, since, world.time) for q in robot.field_players)
@@ -267,7 +267,7 @@ def stale_modules(root: Instance) -> Iterator[str]:
 
 def pose_error(robot: RunswiftRobot, world: World) -> tuple[float, float]:
     """How far (m) and how much turned (rad) the robot's localiser is from its true pose."""
-    pose = robot.perception.pose_state()
+    pose = robot.pose()
     body = world.robots[f"A{robot.player}"].body
     turn = abs(math.remainder(pose.theta - body.theta, 2 * math.pi))
     return math.hypot(pose.x - body.x, pose.y - body.y), turn
@@ -275,7 +275,8 @@ def pose_error(robot: RunswiftRobot, world: World) -> tuple[float, float]:
 
 def heard_since(robot: RunswiftRobot, teammate: int, since: float, now: float) -> bool:
     """Whether the robot has received a message from ``teammate`` at or after ``since``."""
-    age = robot.link.board.age(teammate, now)
+    board = robot.board()
+    age = None if board is None else board.age(teammate, now)
     return age is not None and now - age >= since - 1e-9
 
 

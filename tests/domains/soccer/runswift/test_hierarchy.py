@@ -100,7 +100,7 @@ def play(
                     playing,
                     role.active and role.decided == engine.tick_no,
                     role.memory.role,
-                    robot.perception.ball_state().block,
+                    robot.ball().block,
                     states,
                 )
             )

@@ -57,7 +57,10 @@ def test_each_robot_runs_the_game_controller_over_its_own_player_branch_only() -
     robot = RunswiftRobot(5, 0.0, 3)
     paths = [inst.path for inst in robot.engine.instances]
     assert paths[0] == "GameController" and "GameController/Player3/Role" in paths
-    assert all(p == "GameController" or p.startswith("GameController/Player3") for p in paths)
+    root = ("GameController", "GameController/GameState")
+    assert all(p in root or p.startswith("GameController/Player3") for p in paths)
+    senses = {key for key in robot.engine.perception if key[0] == "P3."}
+    assert {name for _, name in senses} >= {"GameInfo", "BallTracker", "Localiser", "Gait"}
     team = RunswiftTeam()
     assert team(5, 0.0, 1).player == 1 and set(team.robots) == {1}
     with pytest.raises(ValueError, match="make one RunswiftTeam per side"):
@@ -130,7 +133,9 @@ def test_a_robot_penalised_by_the_game_controller_stops() -> None:
 
     def penalise_and_watch(world: World, team: RunswiftTeam) -> None:
         penalise(world, team)
-        standing.append((world.time, team.robots[2].motion.gait.standing))
+        standing.append(
+            (world.time, team.robots[2].engine.perception[("P2.", "Gait")].state.standing)
+        )
 
     seen = watch(event=penalise_and_watch)
     later = [a for t, a, _, _ in seen.notes if t > 7.5]
@@ -147,4 +152,4 @@ def test_hierarchically_a_fall_ends_the_role_through_its_exit_and_the_robot_gets
     actions = [a for t, a, _, _ in strict.notes if t > 7.0]
     assert "GetUp" in actions and actions[-1] == "Role"
     assert strict.team is not None
-    assert strict.team.robots[2].engine.sensors["game_state"] is GameState.PLAYING
+    assert strict.team.robots[2].game().state is GameState.PLAYING

@@ -22,11 +22,12 @@ def heard(comms: DeliveryModel) -> tuple[dict[str, int], list[tuple[float, float
 
     def tick(world: World) -> None:
         two = team.robots[2]
-        age = two.link.board.age(3, world.time)
+        board = two.board()
+        age = None if board is None else board.age(3, world.time)
         samples.append(
             (
                 world.time,
-                two.sensors["P2.other_ball_distance"],
+                two.engine.perception[("P2.", "Teammates")].state,
                 math.inf if age is None else age,
             )
         )

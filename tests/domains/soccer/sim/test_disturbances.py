@@ -144,7 +144,7 @@ def test_a_kidnapped_robot_is_carried_to_a_legal_spot_and_its_localiser_is_not_t
     def on_tick(world: World) -> None:
         body = world.robots["A3"].body
         for x, y, old_x, old_y in just_moved:  # a tick later: it has acted on its new frame
-            pose = team.robots[3].perception.pose_state()
+            pose = team.robots[3].pose()
             believed.append(
                 (math.hypot(pose.x - x, pose.y - y), math.hypot(pose.x - old_x, pose.y - old_y))
             )

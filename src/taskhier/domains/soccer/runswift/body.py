@@ -13,7 +13,7 @@ from taskhier.domains.soccer.nao.avoid import avoid_command, should_avoid
 from taskhier.domains.soccer.nao.kick_spot import kicking_leg
 from taskhier.domains.soccer.nao.kinematics import Leg
 from taskhier.domains.soccer.runswift.geometry import goal_bearing
-from taskhier.domains.soccer.runswift.perception import Ball, Obstacle
+from taskhier.domains.soccer.runswift.perception import Ball, Obstacle, Senses
 from taskhier.domains.soccer.runswift.timing import BEHAVIOUR_PERIOD
 from taskhier.domains.soccer.runswift.walk import follow, walk_text
 from taskhier.perception import PoseEstimate
@@ -51,9 +51,9 @@ class LegChoice:
         return self.leg
 
 
-def body_module(walk: Module, ball: Module, pose: Module, robots: Module) -> Module:
-    """``Body`` over ``walk``: the walk type and command towards the ``ball`` tracker's ball,
-    with the goal's bearing from the ``pose`` localiser and the nearest of the ``robots``."""
+def body_module(walk: Module, senses: Senses) -> Module:
+    """``Body`` over ``walk``: the walk type and command towards the ball tracker's ball,
+    with the goal's bearing from the localiser and the nearest of the robots seen."""
 
     def body_observe(
         m: LegChoice, b: Ball, p: PoseEstimate, attack: float, near: Obstacle
@@ -83,7 +83,7 @@ def body_module(walk: Module, ball: Module, pose: Module, robots: Module) -> Mod
     }
     return Module(
         "Body",
-        inputs=(ball, pose, "attack", robots),
+        inputs=(senses.ball, senses.pose, senses.attack, senses.robots),
         memory=LegChoice,
         observe=body_observe,
         actions=tuple(walk_types.values()),

@@ -13,8 +13,7 @@ from taskhier.domains.soccer.nao.fall import FallSide
 from taskhier.domains.soccer.nao.getup import getup_trajectory
 from taskhier.domains.soccer.nao.joints import ARM_JOINTS, HEAD_JOINTS, LEG_JOINTS
 from taskhier.domains.soccer.nao.keyframes import duration, interpolate
-from taskhier.domains.soccer.runswift.motion import STAND_POSE, Motion
-from taskhier.domains.soccer.runswift.motors import motors
+from taskhier.domains.soccer.runswift.motors import STAND_POSE, motors
 
 GETUP_FRAMES: Final = {side: getup_trajectory(side) for side in ("front", "back")}
 GETUP_TIME: Final = {side: duration(frames) for side, frames in GETUP_FRAMES.items()}
@@ -37,23 +36,23 @@ class GetUpState(NamedTuple):
         return f"GetUpState(busy={self.busy}, kind={self.kind})"
 
 
-def getup_module() -> Module:
-    """On a fall (input ``fallen``: front, back or None), play the matching get-up to its end;
-    its block (busy) lets the player keep it going although it re-decides every tick."""
+def getup_module(fallen: Module) -> Module:
+    """On a fall (the ``fallen`` detector: front, back or None), play the matching get-up to
+    its end; its block (busy) lets the player keep it going although it re-decides every
+    tick. (The walk generator starts again from standing on a fall by itself.)"""
 
-    def observe(m: _GetUpMemory, fallen: FallSide | None, now: float, motion: Motion) -> GetUpState:
+    def observe(m: _GetUpMemory, lying: FallSide | None, now: float) -> GetUpState:
         if m.kind is not None and now - m.start >= GETUP_TIME[m.kind]:
             m.kind = None
-        if m.kind is None and fallen is not None:
-            m.kind, m.start = fallen, now
-            motion.reset()
+        if m.kind is None and lying is not None:
+            m.kind, m.start = lying, now
         if m.kind is None:
             return GetUpState(False, None, STAND_POSE)
         return GetUpState(True, m.kind, interpolate(GETUP_FRAMES[m.kind], now - m.start))
 
     return Module(
         "GetUp",
-        inputs=("fallen", "time", "motion"),
+        inputs=(fallen, "time"),
         memory=_GetUpMemory,
         observe=observe,
         partition=lambda s: s.busy,

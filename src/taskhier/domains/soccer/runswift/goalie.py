@@ -19,7 +19,7 @@ from taskhier.core.exits import Exit
 from taskhier.core.module import Module
 from taskhier.domains.soccer.nao.geometry import clip
 from taskhier.domains.soccer.runswift.geometry import GOAL_X, to_field
-from taskhier.domains.soccer.runswift.perception import Ball
+from taskhier.domains.soccer.runswift.perception import Ball, Senses
 from taskhier.domains.soccer.runswift.striker import StrikerState
 from taskhier.domains.soccer.runswift.timing import BEHAVIOUR_PERIOD
 from taskhier.domains.soccer.sim.field import DEFAULT_FIELD
@@ -86,11 +86,9 @@ def crossing(ball: Ball, pose: PoseEstimate, line_x: float) -> float | None:
     return by + gap * vy / vx
 
 
-def goalie_module(
-    striker: Module, head_track: Module, walk_to: Module, ball: Module, pose: Module
-) -> Module:
+def goalie_module(striker: Module, head_track: Module, walk_to: Module, senses: Senses) -> Module:
     """``Goalie`` with its ``Patrol`` (``head_track`` ⊗ ``walk_to`` along its line) and the
-    ``striker`` it becomes for a ball in its zone, reading the ``ball`` and ``pose``."""
+    ``striker`` it becomes for a ball in its zone, reading the ball and the pose."""
 
     def goalie_observe(
         m: _GoalieMemory, b: Ball, p: PoseEstimate, attack: float, intercept: StrikerState
@@ -136,7 +134,7 @@ def goalie_module(
     intercept = Invoke(striker, name="intercept")
     return Module(
         "Goalie",
-        inputs=(ball, pose, "attack", "Striker"),
+        inputs=(senses.ball, senses.pose, senses.attack, "Striker"),
         memory=_GoalieMemory,
         observe=goalie_observe,
         actions=(guard, intercept),

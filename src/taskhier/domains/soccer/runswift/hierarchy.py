@@ -18,8 +18,10 @@ teammate is closer; the supporter when the ball comes close or is forgotten; the
 the ball leaves its zone or after a clearance), so hierarchical execution re-runs Algorithm 1
 as the game goes, as polling does. Behaviour modules decide every
 :data:`~.timing.BEHAVIOUR_PERIOD` ticks (about the camera's 30 Hz); the walk, legs and motors
-every 10 ms tick. Perception modules (:mod:`.perception`) feed the ball and the pose to
-whichever module reads them. Each module is built once and shared by every module that
+every 10 ms tick. The robot's perception modules (:mod:`.perception`: its game from its own
+GameController packets, odometry, ball, pose, robots seen, falls, teammates' messages, and
+the walk generator, :mod:`.gait`) read only its sensors and messages; the engine keeps one
+instance of each per robot. Each module is built once and shared by every module that
 invokes or reads it.
 """
 
@@ -32,10 +34,11 @@ from taskhier.core.actions import Action, Concurrent, Invoke
 from taskhier.core.hierarchy import Hierarchy
 from taskhier.core.module import Module
 from taskhier.domains.soccer.runswift.body import body_module
+from taskhier.domains.soccer.runswift.gait import WALK_REQUEST_SENSOR
 from taskhier.domains.soccer.runswift.getup import getup_module
 from taskhier.domains.soccer.runswift.goalie import goalie_module
 from taskhier.domains.soccer.runswift.head import head_track_module, look_around_module
-from taskhier.domains.soccer.runswift.perception import ball_tracker, localiser, obstacles
+from taskhier.domains.soccer.runswift.perception import SENSE_SENSORS, game_state, senses
 from taskhier.domains.soccer.runswift.player import player_module, situation_module
 from taskhier.domains.soccer.runswift.role import algorithm_1, role_module
 from taskhier.domains.soccer.runswift.striker import striker_module
@@ -44,31 +47,26 @@ from taskhier.domains.soccer.runswift.walk import walk_module
 from taskhier.domains.soccer.runswift.walk_to import walk_to_module
 from taskhier.policies import ROLE_CONSTANTS, role_tree
 
-#: Sensors every player reads (in its scope, e.g. ``P2.time``); the root reads ``game_state``.
-PLAYER_SENSORS: Final = (
-    "time",
-    "motion",
-    "perception",
-    "cop",
-    "fallen",
-    "game_state",
-    "penalised",
-    "kickoff",
-    "attack",
-    "player",
-    "other_ball_distance",
-)
+#: Sensors every player reads (in its scope, e.g. ``P2.sightings``): what its hardware and
+#: radio give, and the walk request its last command carried. The root reads the unscoped
+#: ``game_packets`` and ``time``.
+PLAYER_SENSORS: Final = (*SENSE_SENSORS, WALK_REQUEST_SENSOR)
 
 
 def build_hierarchy(
     players: Sequence[int] = (1, 2, 3),
     *,
     thresholds: dict[str, float] | None = None,
+    team_number: int = 0,
+    attack_guess: float = 1.0,
+    seed: int = 0,
 ) -> Hierarchy:
     """The team's task-hierarchy: a game controller over one scoped player per robot.
 
     ``thresholds`` are Algorithm 1's T1 and T2 (m); zeros remove its hysteresis. T2 may not
-    exceed T1: a striker and a supporter would then both end through their goals."""
+    exceed T1: a striker and a supporter would then both end through their goals. The robots
+    play for ``team_number``, attack along ``attack_guess`` (+1: towards +x) until their
+    first GameController packet says otherwise, and their filters draw from ``seed``."""
     constants = thresholds or ROLE_CONSTANTS
     t1, t2 = constants.get("T1"), constants.get("T2")
     if t1 is None or t2 is None or t2 > t1:
@@ -76,29 +74,26 @@ def build_hierarchy(
     role_label = role_tree(constants).compile("attrs")
     pick = algorithm_1(role_label)
 
-    ball = ball_tracker()
-    pose = localiser()
-    robots = obstacles()
-    walk = walk_module()
-    head_track = head_track_module(ball)
+    own = senses(team_number, attack_guess=attack_guess, seed=seed)
+    walk = walk_module(own.gait)
+    head_track = head_track_module(own.ball)
     look_around = look_around_module()
-    walk_to = walk_to_module(walk, pose, robots)
-    body = body_module(walk, ball, pose, robots)
-    striker = striker_module(walk, head_track, look_around, body, ball, pose, pick)
-    supporter = supporter_module(head_track, walk_to, ball, pose, pick)
-    goalie = goalie_module(striker, head_track, walk_to, ball, pose)
-    situation = situation_module()
-    role = role_module(striker, supporter, goalie, ball, situation, role_label)
-    getup = getup_module()
-    player = player_module(role, getup, walk, head_track, look_around, walk_to, situation, ball)
+    walk_to = walk_to_module(walk, own.pose, own.robots)
+    body = body_module(walk, own)
+    striker = striker_module(walk, head_track, look_around, body, own, pick)
+    supporter = supporter_module(head_track, walk_to, own, pick)
+    goalie = goalie_module(striker, head_track, walk_to, own)
+    situation = situation_module(own)
+    role = role_module(striker, supporter, goalie, own, situation, role_label)
+    getup = getup_module(own.fallen)
+    player = player_module(role, getup, walk, head_track, look_around, walk_to, situation, own)
 
     branches = [Invoke(player, instance=f"Player{n}", scope=f"P{n}") for n in players]
     launch: Action = branches[0] if len(branches) == 1 else Concurrent(*branches, name="players")
     root = Module(
         "GameController",
-        inputs=("game_state",),
-        observe=lambda state: state.name,
+        inputs=(game_state(team_number),),
         actions=(launch,),
         doc="the game states; every state runs the players concurrently (paper Fig. 2)",
     )
-    return Hierarchy(root, sensors=PLAYER_SENSORS)
+    return Hierarchy(root, sensors=(*PLAYER_SENSORS, "game_packets"))

@@ -13,8 +13,8 @@ from taskhier.domains.soccer.nao.joints import LEG_JOINTS
 from taskhier.domains.soccer.nao.keyframes import duration, interpolate
 from taskhier.domains.soccer.nao.kicks import KICK_LEFT, KICK_RIGHT
 from taskhier.domains.soccer.nao.kinematics import Leg
-from taskhier.domains.soccer.runswift.motion import STAND_POSE, Motion
-from taskhier.domains.soccer.runswift.motors import motors
+from taskhier.domains.soccer.runswift.gait import GaitState
+from taskhier.domains.soccer.runswift.motors import STAND_POSE, motors
 from taskhier.domains.soccer.runswift.walk import still
 from taskhier.execution.instance import Instance
 
@@ -41,15 +41,16 @@ class KickState(NamedTuple):
         return f"KickState({self.phase}, leg={self.leg})"
 
 
-def kick_module(walk: Module) -> Module:
-    """Wind the walk down to a stand, then swing the foot named by the invocation's ``leg``
-    through the ball. Its parent reads its block (busy) so a kick, once begun, is finished."""
+def kick_module(walk: Module, gait: Module) -> Module:
+    """Wind the walk down to a stand (as the ``gait`` tells), then swing the foot named by
+    the invocation's ``leg`` through the ball. Its parent reads its block (busy) so a kick,
+    once begun, is finished."""
 
-    def observe(m: _KickMemory, now: float, motion: Motion) -> KickState:
+    def observe(m: _KickMemory, now: float, g: GaitState) -> KickState:
         if not m.active:
             return KickState("idle", m.leg, STAND_POSE)
         if m.start is None:
-            if not motion.gait.standing:
+            if not g.standing:
                 return KickState("settle", m.leg, STAND_POSE)
             m.start = now
         elapsed = now - m.start
@@ -72,7 +73,7 @@ def kick_module(walk: Module) -> Module:
     strike = Concurrent(*motors(LEG_JOINTS), name="strike")
     return Module(
         "Kick",
-        inputs=("time", "motion"),
+        inputs=("time", gait),
         memory=_KickMemory,
         observe=observe,
         partition=lambda s: s.phase in ("settle", "strike"),

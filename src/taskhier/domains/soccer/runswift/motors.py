@@ -3,9 +3,13 @@
 from __future__ import annotations
 
 from collections.abc import Mapping
-from typing import Any
+from typing import Any, Final
 
 from taskhier.core.actions import Primitive
+from taskhier.domains.soccer.nao.gait import stand_pose
+
+#: The pose the kick and the get-up command when idle.
+STAND_POSE: Final[Mapping[str, float]] = stand_pose()
 
 
 def motors(joints: tuple[str, ...], source: str = "joints") -> tuple[Primitive, ...]:

@@ -24,6 +24,7 @@ from taskhier.core.module import Module
 from taskhier.domains.soccer.nao.head import HEAD_CENTRE
 from taskhier.domains.soccer.nao.joints import HEAD_JOINTS
 from taskhier.domains.soccer.runswift.motors import hold
+from taskhier.domains.soccer.runswift.perception import Senses
 from taskhier.domains.soccer.runswift.walk import still
 from taskhier.policies import DecisionTree
 
@@ -39,7 +40,7 @@ else: stand  [waiting]
 
 class PlayerState(NamedTuple):
     """What the player reacts to (and the ball's block: reading the tracker every tick keeps
-    the filters integrating the odometry whatever the player does)."""
+    the robot's filters running on every image and step whatever the player does)."""
 
     game_state: str
     penalised: bool
@@ -47,15 +48,15 @@ class PlayerState(NamedTuple):
     ball: str
 
 
-def situation_module() -> Module:
+def situation_module(senses: Senses) -> Module:
     """``Situation``: what the player's policy would choose now, a fall counting as getting
     up; the modes exit when it changes."""
     player_labels = DecisionTree.parse(PLAYER_POLICY).compile("attrs")
     return Module(
         "Situation",
-        inputs=("game_state", "penalised", "fallen"),
-        observe=lambda state, penalised, fallen: player_labels(
-            PlayerState(state.name, penalised, fallen is not None, "")
+        inputs=(senses.game, senses.fallen),
+        observe=lambda info, fallen: player_labels(
+            PlayerState(info.state.name, info.penalised, fallen is not None, "")
         ),
         doc="the player's mode by its policy: getup, stand_still, ready, role or stand",
     )
@@ -69,11 +70,12 @@ def player_module(
     look_around: Module,
     walk_to: Module,
     situation: Module,
-    ball: Module,
+    senses: Senses,
 ) -> Module:
     """``Player`` over ``getup``, ``StandStill``, ``Ready``, ``Stand`` and ``role``; the stand
     and walk-in modes are built here on ``walk``, ``head_track``, ``look_around`` and
-    ``walk_to``, ending when the ``situation`` changes. It reads the ``ball`` tracker too."""
+    ``walk_to``, ending when the ``situation`` changes. It reads the game from the robot's
+    GameController packets, and the ball tracker too."""
     stand = Module(
         "Stand",
         inputs=(situation,),
@@ -90,7 +92,8 @@ def player_module(
     )
     ready = Module(
         "Ready",
-        inputs=("kickoff", situation),
+        inputs=(senses.game, situation),
+        observe=lambda info, mode: (info.kickoff, mode),
         actions=(
             Concurrent(Invoke(look_around), Invoke(walk_to, target=lambda s: s[0]), name="go"),
         ),
@@ -107,8 +110,8 @@ def player_module(
     player_tree = DecisionTree.parse(PLAYER_POLICY).bind(modes)
     return Module(
         "Player",
-        inputs=("game_state", "penalised", "GetUp", ball),
-        observe=lambda state, penalised, busy, b: PlayerState(state.name, penalised, busy, b.block),
+        inputs=(senses.game, "GetUp", senses.ball),
+        observe=lambda info, busy, b: PlayerState(info.state.name, info.penalised, busy, b.block),
         actions=tuple(modes.values()),
         policy=player_tree.as_policy(),
         doc="react to the robot's game state: walk in, stand, play, get up",

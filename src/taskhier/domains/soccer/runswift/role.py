@@ -17,7 +17,7 @@ from typing import TYPE_CHECKING, Final, NamedTuple
 from taskhier.core.actions import Action, Invoke
 from taskhier.core.exits import Exit
 from taskhier.core.module import Module
-from taskhier.domains.soccer.runswift.perception import Ball
+from taskhier.domains.soccer.runswift.perception import Ball, Senses
 from taskhier.domains.soccer.runswift.timing import BEHAVIOUR_PERIOD
 from taskhier.execution.instance import Instance
 
@@ -109,12 +109,13 @@ def role_module(
     striker: Module,
     supporter: Module,
     goalie: Module,
-    ball: Module,
+    senses: Senses,
     situation: Module,
     role_label: Callable[[RoleState], str],
 ) -> Module:
-    """``Role`` over the three roles, reading the ``ball`` tracker and the player's
-    ``situation`` (it ends when the player leaves PLAYING); ``role_label`` is Algorithm 1."""
+    """``Role`` over the three roles, reading the ball tracker, the teammates' messages and
+    the player's ``situation`` (it ends when the player leaves PLAYING); ``role_label`` is
+    Algorithm 1."""
     roles: dict[str, Invoke] = {
         "striker": Invoke(striker, Exit(striker_yields)),
         "supporter": Invoke(supporter, Exit(supporter_takes_over)),
@@ -127,7 +128,7 @@ def role_module(
 
     return Module(
         "Role",
-        inputs=("player", ball, "other_ball_distance", situation),
+        inputs=("player", senses.ball, senses.teammates, situation),
         memory=_RoleMemory,
         observe=role_observe,
         actions=tuple(roles.values()),

@@ -25,7 +25,7 @@ from taskhier.domains.soccer.nao.kinematics import Leg
 from taskhier.domains.soccer.runswift.body import LegChoice
 from taskhier.domains.soccer.runswift.geometry import goal_bearing
 from taskhier.domains.soccer.runswift.kick import kick_module
-from taskhier.domains.soccer.runswift.perception import Ball
+from taskhier.domains.soccer.runswift.perception import Ball, Senses
 from taskhier.domains.soccer.runswift.role import Algorithm1
 from taskhier.domains.soccer.runswift.timing import BEHAVIOUR_PERIOD, timed
 from taskhier.execution.instance import Instance
@@ -72,15 +72,15 @@ def striker_module(
     head_track: Module,
     look_around: Module,
     body: Module,
-    ball: Module,
-    pose: Module,
+    senses: Senses,
     algorithm_1: Algorithm1,
 ) -> Module:
     """``Striker`` with its ``Search``, ``Localise``, ``ApproachBall`` and kicks, over the
-    given walk, head and body modules and the ``ball`` and ``pose`` perception."""
+    given walk, head and body modules and the robot's ``senses``."""
+    ball, pose = senses.ball, senses.pose
     approach_ball = Module(
         "ApproachBall",
-        inputs=("time", ball, pose, "attack", "@leg"),
+        inputs=("time", ball, pose, senses.attack, "@leg"),
         actions=(Concurrent(Invoke(head_track), Invoke(body), name="head⊗body"),),
         **timed(
             APPROACH_TIME,
@@ -112,7 +112,7 @@ def striker_module(
         exits=(Exit(lambda b: b.block != "lost"),),
         doc="turn on the spot with the head sweeping until the ball is seen",
     )
-    kick = kick_module(walk)
+    kick = kick_module(walk, senses.gait)
     kicks = {leg: Invoke(kick, instance=f"Kick{leg}", leg=leg, name=f"kick({leg})") for leg in "LR"}
 
     def approach_order(s: StrikerState, remaining: Sequence[Invoke]) -> Invoke:
@@ -159,7 +159,7 @@ def striker_module(
     }
     return Module(
         "Striker",
-        inputs=(ball, pose, "attack", "KickL", "KickR", "other_ball_distance"),
+        inputs=(ball, pose, senses.attack, "KickL", "KickR", senses.teammates),
         memory=_StrikerMemory,
         observe=striker_observe,
         actions=(*striker_actions.values(), *kicks.values()),

@@ -13,7 +13,7 @@ from taskhier.core.exits import Exit
 from taskhier.core.module import Module
 from taskhier.domains.soccer.nao.geometry import clip
 from taskhier.domains.soccer.runswift.geometry import GOAL_X, to_field
-from taskhier.domains.soccer.runswift.perception import Ball
+from taskhier.domains.soccer.runswift.perception import Ball, Senses
 from taskhier.domains.soccer.runswift.role import Algorithm1, role_distance
 from taskhier.domains.soccer.runswift.timing import BEHAVIOUR_PERIOD
 from taskhier.domains.soccer.sim.field import DEFAULT_FIELD
@@ -58,10 +58,10 @@ def support_target(b: Ball, p: PoseEstimate, attack: float) -> tuple[float, floa
 
 
 def supporter_module(
-    head_track: Module, walk_to: Module, ball: Module, pose: Module, algorithm_1: Algorithm1
+    head_track: Module, walk_to: Module, senses: Senses, algorithm_1: Algorithm1
 ) -> Module:
-    """``Supporter``: ``head_track`` ⊗ ``walk_to`` the cover pose of the ``ball`` tracker's
-    ball, from the ``pose`` localiser's estimate."""
+    """``Supporter``: ``head_track`` ⊗ ``walk_to`` the cover pose of the ball tracker's ball,
+    from the localiser's estimate; Algorithm 1 reads what the teammates said."""
 
     def supporter_observe(
         m: _SupporterMemory, b: Ball, p: PoseEstimate, attack: float, other: float
@@ -77,7 +77,7 @@ def supporter_module(
 
     return Module(
         "Supporter",
-        inputs=(ball, pose, "attack", "other_ball_distance"),
+        inputs=(senses.ball, senses.pose, senses.attack, senses.teammates),
         memory=_SupporterMemory,
         observe=supporter_observe,
         actions=(

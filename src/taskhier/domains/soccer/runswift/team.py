@@ -2,19 +2,20 @@
 
 Each robot runs the game controller over its own player branch (in its scope, e.g. ``P2``):
 the root reads that robot's own GameController packets, the branch commands that robot's 21
-joints. Around its engine the robot keeps what a Nao's lower layers keep: its GameController
-receiver, a fall detector on the IMU, its motion generators and its filters. It hears its
-teammates only through their messages (:mod:`~taskhier.domains.soccer.comms`): each tick it
-reads what its frame carries, then sends its report on the transport the runtime gave it
-and returns the bytes with its command. The paper's view of one game controller over the
-three players is :func:`~.behaviour.build_hierarchy` with its defaults.
+joints. Everything the robot knows comes through its hierarchy's perception modules
+(:mod:`.perception`): the game from its packets, odometry from its leg joints, the ball and
+its pose from its images, falls from its IMU, its teammates from their messages. Around its
+engine the robot does only what the Nao's hardware and radio would: it hands the frame to the
+engine as sensors, feeds back the walk request its command carried (the walk generator takes
+it up next tick), picks the camera, and sends its report on the transport the runtime gave
+it, returning the bytes with its command. The paper's view of one game controller over the
+three players is :func:`~.hierarchy.build_hierarchy` with its defaults.
 """
 
 from __future__ import annotations
 
 import math
-from collections.abc import Mapping
-from typing import Any, Final
+from typing import Any
 
 from taskhier.domains.soccer.comms import (
     BallReport,
@@ -24,28 +25,19 @@ from taskhier.domains.soccer.comms import (
     Report,
     Role,
     TeamLink,
+    TeammateBoard,
     Transport,
 )
-from taskhier.domains.soccer.gamecontroller.protocol import GameState
-from taskhier.domains.soccer.gamecontroller.receiver import GameStateReceiver
-from taskhier.domains.soccer.nao import Ends, FallDetector, choose_camera
-from taskhier.domains.soccer.nao.places import DEFENDING, KICKOFF, RETURN_HEADING, START_X
-from taskhier.domains.soccer.runswift.hierarchy import PLAYER_SENSORS, build_hierarchy
-from taskhier.domains.soccer.runswift.motion import Motion
-from taskhier.domains.soccer.runswift.perception import Perception
+from taskhier.domains.soccer.nao import choose_camera
+from taskhier.domains.soccer.runswift.gait import WALK_REQUEST, WALK_REQUEST_SENSOR
+from taskhier.domains.soccer.runswift.hierarchy import build_hierarchy
+from taskhier.domains.soccer.runswift.perception import GOALIE, PLAYERS, Ball, GameInfo
 from taskhier.domains.soccer.runswift.role import role_distance
-from taskhier.domains.soccer.sim.field import DEFAULT_FIELD
 from taskhier.domains.soccer.sim.interface import JointCommand, SensorFrame
 from taskhier.execution.clock import ManualClock
 from taskhier.execution.engine import Engine, Mode
 from taskhier.execution.trace import TickRecord
-
-#: Where the referee puts a robot coming back from a penalty: its kick-off x, on the −y
-#: touch line, facing the field (the simulator's rule).
-_TOUCH_LINE_Y: Final = -DEFAULT_FIELD.half_width
-#: The 2010 team's players; player 1 is the goalie, the others are the field players.
-PLAYERS: Final = (1, 2, 3)
-GOALIE: Final = 1
+from taskhier.perception import PoseEstimate
 
 
 class RunswiftRobot:
@@ -81,95 +73,46 @@ class RunswiftRobot:
         self.team_number = team_number
         self.player = player
         self.prefix = f"P{player}."
-        self.attack = 1.0 if math.cos(attack_direction) >= 0.0 else -1.0
-        self.hierarchy = build_hierarchy((player,), thresholds=thresholds)
+        guess = 1.0 if math.cos(attack_direction) >= 0.0 else -1.0
+        self.hierarchy = build_hierarchy(
+            (player,), thresholds=thresholds, team_number=team_number, attack_guess=guess, seed=seed
+        )
         self.clock = ManualClock()
         self.engine = Engine(self.hierarchy, mode=mode, trace=trace, clock=self.clock)
-        self.receiver = GameStateReceiver(team_number)
-        self.motion = Motion()
-        self.perception = Perception(seed * 10 + player)
-        self.fall_detector = FallDetector()
-        self.ends = Ends()
-        self.was_penalised = False
         self.link = TeamLink(team_number, player, transport or LockstepPort(comms))
         self.field_players = tuple(q for q in PLAYERS if q not in (GOALIE, player))
+        """The teammates whose ball distance Algorithm 1 compares with this robot's."""
         prefix = self.prefix
-        self.sensors: dict[str, Any] = {"game_state": GameState.INITIAL}
-        self.sensors.update(dict.fromkeys((prefix + name for name in PLAYER_SENSORS), None))
-        self.sensors[prefix + "motion"] = self.motion
-        self.sensors[prefix + "perception"] = self.perception
-        self.sensors[prefix + "attack"] = self.attack
-        self.sensors[prefix + "player"] = player
-        self.perception.placed(self._start())
+        self.sensors: dict[str, Any] = {"player": player, prefix + "player": player}
+        self.sensors[prefix + WALK_REQUEST_SENSOR] = None
+        senses = self.engine.perception
+        self._ball = senses[(prefix, "BallTracker")]
+        self._pose = senses[(prefix, "Localiser")]
+        self._game = senses[(prefix, "GameInfo")]
+        self._fallen = senses[(prefix, "FallDetector")]
+        self._teammates = senses[(prefix, "Teammates")]
+        self._role = self.engine.instance(f"GameController/Player{player}/Role")
+        self._walk_key = prefix + WALK_REQUEST
 
     def connect(self, transport: Transport) -> None:
         """Send from now on over ``transport`` (what was heard is kept)."""
         self.link.transport = transport
 
-    # ----------------------------------------------------------------- geometry
-    def _kickoff(self, kicking: bool) -> tuple[float, float, float]:
-        table = KICKOFF if kicking else DEFENDING
-        x, y = table[(self.player - 1) % len(table)]
-        if self.attack < 0:
-            return -x, -y, math.pi
-        return x, y, 0.0
-
-    def _start(self) -> tuple[float, float, float]:
-        """Where the handlers put this robot at the start of a half."""
-        x = -self.attack * START_X[(self.player - 1) % len(START_X)]
-        return x, -DEFAULT_FIELD.half_width, RETURN_HEADING
-
-    def _follow_colours(self) -> None:
-        """The attack direction from our team colour; a new half: carried to the touch line."""
-        followed = self.ends.follow(self.receiver)
-        if followed is None:
-            return
-        blue, new_half = followed
-        attack = 1.0 if blue else -1.0
-        if attack != self.attack:
-            self.attack = attack
-            self.sensors[self.prefix + "attack"] = attack
-        if new_half:
-            self.perception.placed(self._start(), spread=0.1)
-            self.motion.reset()
-
-    def _kicking(self) -> bool:
-        data = self.receiver.latest
-        team = self.receiver.our_team
-        if data is None or team is None:
-            return True
-        if data.version == 7:
-            return data.kicking_team == team.colour
-        return data.kicking_team == self.team_number
-
     # ----------------------------------------------------------------- one tick
     def act(self, frame: SensorFrame) -> JointCommand:
-        """One tick: read the packets and messages the frame carries, tick the hierarchy,
-        then send this robot's report."""
+        """One tick: the frame's readings, packets and messages go in as sensors, the
+        hierarchy runs, then this robot's report goes out."""
         sensors, prefix, now = self.sensors, self.prefix, frame.time
-        for packet in frame.game_packets:
-            self.receiver.feed(packet, now)
-        state = self.receiver.state or GameState.INITIAL
-        penalised = self.receiver.penalised(self.player)
-        self._follow_colours()
-        kickoff = self._kickoff(self._kicking())
-        if self.was_penalised and not penalised:
-            self.perception.placed((kickoff[0], _TOUCH_LINE_Y, RETURN_HEADING), spread=0.1)
-        self.was_penalised = penalised
-        self.perception.frame = frame
-        sensors[prefix + "time"] = now
-        sensors[prefix + "game_state"] = state
-        sensors[prefix + "penalised"] = penalised
-        sensors[prefix + "fallen"] = self.fall_detector(frame.imu)
-        sensors[prefix + "cop"] = _coronal_cop(frame.foot_sensors)
-        sensors[prefix + "kickoff"] = kickoff
-        sensors["game_state"] = state
-        self.link.receive(now, frame.team_packets)
-        sensors[prefix + "other_ball_distance"] = self.link.teammate_ball_distance(
-            now, among=self.field_players
-        )
+        sensors["time"] = sensors[prefix + "time"] = now
+        sensors["game_packets"] = sensors[prefix + "game_packets"] = frame.game_packets
+        sensors[prefix + "joints"] = frame.joints
+        sensors[prefix + "foot_sensors"] = frame.foot_sensors
+        sensors[prefix + "imu"] = frame.imu
+        sensors[prefix + "sightings"] = frame.sightings
+        sensors[prefix + "team_packets"] = frame.team_packets
         self.clock.set(now)
         command = self.engine.tick(sensors)
+        sensors[prefix + WALK_REQUEST_SENSOR] = command.pop(self._walk_key, None)
         sent = self.link.send(now, self._report()) if self.link.ready(now) else None
         cut = len(prefix)
         targets = {effector[cut:]: value for effector, value in command.items()}
@@ -178,27 +121,48 @@ class RunswiftRobot:
     def _report(self) -> Report:
         """What this robot tells its teammates after its tick: its ball (when Algorithm 1
         would count it), its pose, its state and its role."""
-        ball = self.perception.ball_state()
+        ball = self.ball()
         seen = None
         if math.isfinite(role_distance(ball)):
             seen = BallReport(ball.distance, ball.bearing, ball.estimate.age)
-        pose = self.perception.pose_state()
+        pose = self.pose()
         role = self.role()
         return Report(
             ball=seen,
             pose=PoseReport(pose.x, pose.y, pose.theta),
             localised=pose.block == "localised",
-            fallen=self.sensors[self.prefix + "fallen"] is not None,
-            penalised=bool(self.sensors[self.prefix + "penalised"]),
+            fallen=self._fallen.state is not None,
+            penalised=self.game().penalised,
             role=Role[role.upper()] if role else Role.NONE,
         )
 
     def _camera(self) -> int:
         """One camera at a time: the bottom one for a ball tracked close by."""
-        ball = self.perception.ball_state().estimate
+        ball = self.ball().estimate
         return choose_camera(ball.distance, ball.age)
 
     # ----------------------------------------------------------------- inspection
+    def ball(self) -> Ball:
+        """The ball as this robot's tracker module saw it in the last tick."""
+        ball: Ball = self._ball.state
+        return ball
+
+    def pose(self) -> PoseEstimate:
+        """The field pose as this robot's localiser module estimated it in the last tick."""
+        pose: PoseEstimate = self._pose.state
+        return pose
+
+    def game(self) -> GameInfo:
+        """The game as this robot's GameController packets told it, as of the last tick."""
+        info: GameInfo = self._game.state
+        return info
+
+    def board(self) -> TeammateBoard | None:
+        """The last message heard from each teammate, as this robot's ``Teammates`` module
+        keeps it (None before its first tick)."""
+        board: TeammateBoard | None = self._teammates.memory.board
+        return board
+
     def tree(self) -> TickRecord:
         """The last tick's execution tree: the game controller and this robot's branch,
         down to its leg motors (paper Fig. 7; requires ``trace=True``)."""
@@ -206,8 +170,7 @@ class RunswiftRobot:
 
     def role(self) -> str | None:
         """The role this robot chose last (striker, supporter or goalie)."""
-        inst = self.engine.instance(f"GameController/Player{self.player}/Role")
-        role: str | None = inst.memory.role
+        role: str | None = self._role.memory.role
         return role
 
 
@@ -253,14 +216,6 @@ class RunswiftTeam:
     def robot_tree(self, player: int) -> TickRecord:
         """The last tick's execution tree of robot ``player`` (requires ``trace=True``)."""
         return self.robots[player].tree()
-
-
-def _coronal_cop(feet: Mapping[str, tuple[float, float, float, float]]) -> float | None:
-    """Where the weight is between the feet, −1 (all on the right) to +1 (all on the left),
-    from the force sensors; None when neither foot bears weight (lying, or in the air)."""
-    left, right = sum(feet["L"]), sum(feet["R"])
-    total = left + right
-    return None if total <= 1e-6 else (left - right) / total
 
 
 def robot_branch(record: TickRecord, player: int) -> TickRecord:

@@ -1,31 +1,32 @@
 """The rUNSWift motion level 7: the walk, alternating the support foot, and how behaviours
 invoke it (with a command from their state every tick, or standing still).
 
-The walk's state is the gait's phase and support foot; its one action is the concurrent
-left-leg ⊗ right-leg (:mod:`.legs`), each leg placing its foot on the sinusoidal path the gait
-gives it. The gait is the robot's (:class:`~.motion.Motion`), so switching from one
-behaviour's walk to another's keeps the step going.
+The walk's state is the gait's phase and support foot, sensed from the robot's walk
+generator (:mod:`.gait`); its one action is the concurrent left-leg ⊗ right-leg
+(:mod:`.legs`) ⊗ the walk request, each leg placing its foot on the sinusoidal path the gait
+gives it, the request telling the generator how to go on. The generator is the robot's, one
+per robot, so switching from one behaviour's walk to another's keeps the step going.
 """
 
 from __future__ import annotations
 
 from typing import NamedTuple, Protocol
 
-from taskhier.core.actions import Concurrent, Invoke
+from taskhier.core.actions import Concurrent, Invoke, Primitive
 from taskhier.core.module import Module
 from taskhier.domains.soccer.nao.gait import FeetTargets
-from taskhier.domains.soccer.nao.kinematics import Leg
+from taskhier.domains.soccer.runswift.gait import WALK_REQUEST, GaitState, WalkRequest
 from taskhier.domains.soccer.runswift.legs import leg_module
-from taskhier.domains.soccer.runswift.motion import Motion
-from taskhier.domains.soccer.sim.interface import TICK
 
 
 class WalkState(NamedTuple):
-    """The gait this tick: support foot, phase (0–1) and where the feet go."""
+    """The gait this tick (support foot, phase 0–1, where the feet go) and the request the
+    walk sends for the next one."""
 
-    stance: Leg
+    stance: str
     phase: float
     feet: FeetTargets
+    request: WalkRequest
 
     def __repr__(self) -> str:
         return f"WalkState(stance={self.stance}, phase={self.phase:.2f})"
@@ -41,29 +42,28 @@ def _right_foot(s: WalkState) -> tuple[float, float, float, float]:
     return f[3], f[4], f[5], f[6]
 
 
-def walk_module() -> Module:
-    """Alternate the support foot, stabilised by the feet's centre of pressure.
+def walk_module(gait: Module) -> Module:
+    """Alternate the support foot where the robot's walk generator (``gait``) says, and ask
+    it for the caller's walk.
 
     Arguments: ``forward``, ``left`` (m per step), ``turn`` (rad per step) and ``power``
     (0–1, the fraction of them walked: rUNSWift's power set motor stiffness, which the
-    simulator does not model). Input ``cop``: the coronal centre of pressure from the foot
-    sensors; its zero crossing late in a step starts the next one (the phase reset)."""
+    simulator does not model). The generator reads the feet's centre of pressure, whose zero
+    crossing late in a step starts the next one (the phase reset)."""
 
-    def observe(
-        forward: float, left: float, turn: float, power: float, cop: float | None, motion: Motion
-    ) -> WalkState:
-        gait = motion.gait
-        feet = gait.feet(TICK, forward * power, left * power, turn * power, coronal_cop=cop)
-        return WalkState(gait.stance, gait.phase, feet)
+    def observe(forward: float, left: float, turn: float, power: float, g: GaitState) -> WalkState:
+        request = (forward * power, left * power, turn * power, 0.0)
+        return WalkState(g.stance, g.phase, g.feet, request)
 
     legs = Concurrent(
         Invoke(leg_module("L"), foot=_left_foot),
         Invoke(leg_module("R"), foot=_right_foot),
+        Primitive(WALK_REQUEST, lambda s: s.request, name="request"),
         name="left⊗right",
     )
     return Module(
         "Walk",
-        inputs=("@forward", "@left", "@turn", "@power", "cop", "motion"),
+        inputs=("@forward", "@left", "@turn", "@power", gait),
         observe=observe,
         partition=lambda s: s.stance,
         actions=(legs,),

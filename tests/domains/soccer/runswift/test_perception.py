@@ -19,7 +19,7 @@ from taskhier.domains.soccer.gamecontroller.protocol import (
     TeamInfo,
 )
 from taskhier.domains.soccer.gamecontroller.protocol import encode as encode_game
-from taskhier.domains.soccer.runswift.senses import (
+from taskhier.domains.soccer.runswift.perception import (
     SENSE_SENSORS,
     TOUCH_LINE_Y,
     Senses,
