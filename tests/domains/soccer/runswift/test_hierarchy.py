@@ -235,7 +235,8 @@ SHOT_TO = (OWN_LINE + GOALIE_LINE, -0.45)
 
 def goalie_events(world: World) -> None:
     """A shot at t = 10 s; the ball put in the goalie's zone at 16 s and taken out of it at
-    19 s; put in the zone again, in front of the goalie, at 24 s."""
+    19 s, each time in front of the goalie, where its camera finds it; put in the zone again,
+    in front of the goalie, at 24 s."""
     t = round(world.time * 100)
     if t == 1000:
         dx, dy = SHOT_TO[0] - SHOT_FROM[0], SHOT_TO[1] - SHOT_FROM[1]
@@ -244,16 +245,16 @@ def goalie_events(world: World) -> None:
         world.ball.place(*SHOT_FROM)
         world.ball.vx, world.ball.vy = speed * dx / length, speed * dy / length
     elif t == 1600:
-        world.ball.place(OWN_LINE + 1.0, 0.6)
+        world.ball.place(OWN_LINE + 1.0, 0.3)
     elif t == 1900:
-        world.ball.place(0.5, 1.2)
+        world.ball.place(OWN_LINE + 2.6, 0.3)
     elif t == 2400:
         world.ball.place(OWN_LINE + 0.7, 0.1)
 
 
 @pytest.fixture(scope="module")
 def goalie() -> Log:
-    rules = MatchRules(halves=1, half_seconds=36.0, ready_seconds=3.0, set_seconds=1.0)
+    rules = MatchRules(halves=1, half_seconds=44.0, ready_seconds=3.0, set_seconds=1.0)
     return play(event=goalie_events, rules=rules, seed=3)
 
 
@@ -277,10 +278,11 @@ def test_the_goalie_goes_for_a_ball_in_its_zone_and_ends_when_it_leaves(goalie: 
     samples = goalie.samples[1]
     went = [s.time for s in samples if 16.0 < s.time < 19.0 and s.states["Goalie/Striker"]]
     assert went, "the goalie never went for the ball in its zone"
-    ended = [s.time for s in samples if 19.0 <= s.time < 20.0 and s.decided]
+    ended = [s.time for s in samples if 19.0 <= s.time < 21.0 and s.decided]
     assert ended, "the goalie did not end when the ball left its zone"
-    assert ended[0] < 19.5, "as soon as its tracker has the ball outside"
-    back = [s for s in samples if ended[0] < s.time < 20.0]
+    assert ended[0] < 20.5, "as soon as its tracker has the ball outside (the ball moved out "
+    "of its bottom camera's view: the tracker gives the old one up first)"
+    back = [s for s in samples if ended[0] < s.time < 21.0]
     assert back and all(s.states["Goalie/Striker"] is None for s in back)
 
 

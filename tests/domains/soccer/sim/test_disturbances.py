@@ -145,9 +145,10 @@ def test_a_kidnapped_robot_is_carried_to_a_legal_spot_and_its_localiser_is_not_t
         body = world.robots["A3"].body
         for x, y, old_x, old_y in just_moved:  # a tick later: it has acted on its new frame
             pose = team.robots[3].pose()
-            believed.append(
-                (math.hypot(pose.x - x, pose.y - y), math.hypot(pose.x - old_x, pose.y - old_y))
-            )
+            if pose.block != "lost":  # a lost localiser believes nothing in particular
+                believed.append(
+                    (math.hypot(pose.x - x, pose.y - y), math.hypot(pose.x - old_x, pose.y - old_y))
+                )
         just_moved.clear()
         for event in disturbances.events[seen[0] :]:
             if event.applied:

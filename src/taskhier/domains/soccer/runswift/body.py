@@ -12,14 +12,16 @@ from taskhier.domains.soccer.nao.approach import approach_command, circle_comman
 from taskhier.domains.soccer.nao.avoid import avoid_command, should_avoid
 from taskhier.domains.soccer.nao.kick_spot import kicking_leg
 from taskhier.domains.soccer.nao.kinematics import Leg
+from taskhier.domains.soccer.nao.walk_limits import MAX_FORWARD
 from taskhier.domains.soccer.runswift.geometry import goal_bearing
 from taskhier.domains.soccer.runswift.perception import Ball, Obstacle, Senses
 from taskhier.domains.soccer.runswift.timing import BEHAVIOUR_PERIOD
-from taskhier.domains.soccer.runswift.walk import follow, walk_text
+from taskhier.domains.soccer.runswift.walk import cruise, follow, walk_text
 from taskhier.perception import PoseEstimate
 
-#: Nearer the ball than this (m) the walk slows down.
+#: Nearer the ball than this (m) the walk slows down, to this share of its command.
 SLOW_NEAR: Final = 0.8
+SLOW: Final = 0.85
 #: Within this distance of the ball (m) the striker contests it instead of stepping round
 #: the robots there.
 CONTEST: Final = 0.6
@@ -32,6 +34,7 @@ class BodyState(NamedTuple):
     forward: float
     left: float
     turn: float
+    power: float = 0.0
 
     def __repr__(self) -> str:
         return f"BodyState({self.walk_type}, {walk_text(self)})"
@@ -69,17 +72,16 @@ def body_module(walk: Module, senses: Senses) -> Module:
         forward, left, turn = approach_command(b.feet_x, b.feet_y, leg, goal)
         if b.distance < 0.3:
             return BodyState("align", forward, left, turn)
-        return BodyState("slow" if b.distance < SLOW_NEAR else "straight", forward, left, turn)
+        if b.distance < SLOW_NEAR:
+            return BodyState("slow", SLOW * forward, SLOW * left, SLOW * turn)
+        forward, power = cruise(forward / MAX_FORWARD, turn)
+        return BodyState("straight", forward, left, turn, power)
 
-    def walk_type(kind: str, power: float) -> Invoke:
-        return follow(walk, power, instance=f"Walk[{kind}]", name=kind)
+    def walk_type(kind: str) -> Invoke:
+        return follow(walk, instance=f"Walk[{kind}]", name=kind)
 
     walk_types = {
-        "straight": walk_type("straight", 1.0),
-        "slow": walk_type("slow", 0.85),
-        "circle": walk_type("circle", 1.0),
-        "align": walk_type("align", 1.0),
-        "avoid": walk_type("avoid", 1.0),
+        kind: walk_type(kind) for kind in ("straight", "slow", "circle", "align", "avoid")
     }
     return Module(
         "Body",

@@ -105,7 +105,7 @@ def striker_module(
         actions=(
             Concurrent(
                 Invoke(look_around),
-                Invoke(walk, forward=0.0, left=0.0, turn=SEARCH_TURN, power=1.0),
+                Invoke(walk, forward=0.0, left=0.0, turn=SEARCH_TURN, power=0.0),
                 name="sweep⊗turn",
             ),
         ),

@@ -10,13 +10,17 @@ per robot, so switching from one behaviour's walk to another's keeps the step go
 
 from __future__ import annotations
 
-from typing import NamedTuple, Protocol
+from typing import Final, NamedTuple, Protocol
 
 from taskhier.core.actions import Concurrent, Invoke, Primitive
 from taskhier.core.module import Module
 from taskhier.domains.soccer.nao.gait import FeetTargets
+from taskhier.domains.soccer.nao.walk_limits import MAX_FORWARD, POWER_FORWARD, POWER_SAFE_TURN
 from taskhier.domains.soccer.runswift.gait import WALK_REQUEST, GaitState, WalkRequest
 from taskhier.domains.soccer.runswift.legs import leg_module
+
+#: Walking at least this share of full speed, nearly straight, the robots use power mode.
+CRUISE_SHARE: Final = 0.8
 
 
 class WalkState(NamedTuple):
@@ -47,13 +51,14 @@ def walk_module(gait: Module) -> Module:
     it for the caller's walk.
 
     Arguments: ``forward``, ``left`` (m per step), ``turn`` (rad per step) and ``power``
-    (0–1, the fraction of them walked: rUNSWift's power set motor stiffness, which the
-    simulator does not model). The generator reads the feet's centre of pressure, whose zero
-    crossing late in a step starts the next one (the phase reset)."""
+    (0–1, the 2010 walk's: from 0.5 on its power mode, forward up to ``power`` × 10 cm per
+    step instead of 6 cm, with a sharp turn at speed slowing the walk first; see
+    :func:`~taskhier.domains.soccer.nao.walk_limits.limit_command`). The generator reads the
+    feet's centre of pressure, whose zero crossing late in a step starts the next one (the
+    phase reset)."""
 
     def observe(forward: float, left: float, turn: float, power: float, g: GaitState) -> WalkState:
-        request = (forward * power, left * power, turn * power, 0.0)
-        return WalkState(g.stance, g.phase, g.feet, request)
+        return WalkState(g.stance, g.phase, g.feet, (forward, left, turn, power))
 
     legs = Concurrent(
         Invoke(leg_module("L"), foot=_left_foot),
@@ -71,25 +76,32 @@ def walk_module(gait: Module) -> Module:
     )
 
 
-def still(walk: Module, power: float = 1.0) -> Invoke:
+def still(walk: Module) -> Invoke:
     """Invoke the walk with a zero command: it winds down to a stand and stays there."""
-    return Invoke(walk, forward=0.0, left=0.0, turn=0.0, power=power, name="Walk(stand)")
+    return Invoke(walk, forward=0.0, left=0.0, turn=0.0, power=0.0, name="Walk(stand)")
 
 
-def follow(
-    walk: Module, power: float = 1.0, *, instance: str | None = None, name: str | None = None
-) -> Invoke:
-    """Invoke the walk with the caller's state's ``forward``, ``left`` and ``turn``, every
-    tick (a walk type whose parameters are set by state)."""
+def follow(walk: Module, *, instance: str | None = None, name: str | None = None) -> Invoke:
+    """Invoke the walk with the caller's state's ``forward``, ``left``, ``turn`` and
+    ``power``, every tick (a walk type whose parameters are set by state)."""
     return Invoke(
         walk,
         forward=lambda s: s.forward,
         left=lambda s: s.left,
         turn=lambda s: s.turn,
-        power=power,
+        power=lambda s: s.power,
         instance=instance,
         name=name,
     )
+
+
+def cruise(share: float, turn: float) -> tuple[float, float]:
+    """``(forward, power)`` for walking at ``share`` (0–1) of full speed while turning by
+    ``turn`` (rad per step): in power mode (up to 10 cm a step) when nearly straight at
+    speed, where the 2010 walk allows it, else in the normal mode (up to 6 cm)."""
+    if share >= CRUISE_SHARE and abs(turn) <= POWER_SAFE_TURN:
+        return share * POWER_FORWARD, 1.0
+    return share * MAX_FORWARD, 0.0
 
 
 class _Command(Protocol):

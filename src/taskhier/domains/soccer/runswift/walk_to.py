@@ -9,11 +9,11 @@ from typing import NamedTuple
 from taskhier.core.module import Module
 from taskhier.domains.soccer.nao.avoid import avoid_command, blocked
 from taskhier.domains.soccer.nao.geometry import clip, wrap
-from taskhier.domains.soccer.nao.walk_limits import MAX_FORWARD, MAX_LEFT, MAX_TURN
+from taskhier.domains.soccer.nao.walk_limits import MAX_LEFT, MAX_TURN
 from taskhier.domains.soccer.runswift.geometry import to_robot
 from taskhier.domains.soccer.runswift.perception import Obstacle
 from taskhier.domains.soccer.runswift.timing import BEHAVIOUR_PERIOD
-from taskhier.domains.soccer.runswift.walk import follow, walk_text
+from taskhier.domains.soccer.runswift.walk import cruise, follow, walk_text
 from taskhier.perception import PoseEstimate
 
 
@@ -24,28 +24,29 @@ class WalkTarget(NamedTuple):
     left: float
     turn: float
     arrived: bool
+    power: float = 0.0
 
     def __repr__(self) -> str:
         return f"WalkTarget({walk_text(self)}, arrived={self.arrived})"
 
 
-def walk_to_command(
-    pose: PoseEstimate, target: tuple[float, float, float]
-) -> tuple[float, float, float, bool]:
-    """``(forward, left, turn, arrived)`` per step towards a field pose: turn and walk while
-    far, then step onto it and turn to its heading."""
+def walk_to_command(pose: PoseEstimate, target: tuple[float, float, float]) -> WalkTarget:
+    """The walk per step towards a field pose: turn and walk while far (in power mode when
+    nearly straight, :func:`~.walk.cruise`), then step onto it and turn to its heading."""
     dx, dy = to_robot(pose, target[0], target[1])
     distance = math.hypot(dx, dy)
     turn_left = wrap(target[2] - pose.theta)
     if distance > 0.3:
         aim = math.atan2(dy, dx)
         speed = clip(1.0 - abs(aim) / 0.9, 0.0, 1.0) * clip(distance / 0.5, 0.3, 1.0)
-        return MAX_FORWARD * speed, 0.0, clip(0.8 * aim, -MAX_TURN, MAX_TURN), False
+        turn = clip(0.8 * aim, -MAX_TURN, MAX_TURN)
+        forward, power = cruise(speed, turn)
+        return WalkTarget(forward, 0.0, turn, False, power)
     if distance < 0.12 and abs(turn_left) < 0.3:
-        return 0.0, 0.0, 0.0, True
+        return WalkTarget(0.0, 0.0, 0.0, True)
     forward = clip(0.5 * dx, -0.03, 0.03)
     left = clip(0.5 * dy, -MAX_LEFT, MAX_LEFT)
-    return forward, left, clip(0.5 * turn_left, -MAX_TURN, MAX_TURN), False
+    return WalkTarget(forward, left, clip(0.5 * turn_left, -MAX_TURN, MAX_TURN), False)
 
 
 def walk_to_module(walk: Module, pose: Module, robots: Module) -> Module:
@@ -57,7 +58,7 @@ def walk_to_module(walk: Module, pose: Module, robots: Module) -> Module:
     ) -> WalkTarget:
         if near is not None and blocked(near):
             return WalkTarget(*avoid_command(near), False)
-        return WalkTarget(*walk_to_command(p, target))
+        return walk_to_command(p, target)
 
     return Module(
         "WalkTo",
