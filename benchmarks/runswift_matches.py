@@ -227,8 +227,11 @@ def play_one(job: tuple[int, MatchRules]) -> dict[str, Any]:
 
     falls = {"A": 0, "B": 0}
     was: dict[str, str | None] = {}
+    worlds: list[World] = []
 
     def on_tick(world: World) -> None:
+        if not worlds:
+            worlds.append(world)
         for team in falls:
             falls[team] += sum(what == "fell" for _, what in fall_events(world, team, was))
 
@@ -237,10 +240,33 @@ def play_one(job: tuple[int, MatchRules]) -> dict[str, Any]:
         "seed": seed,
         "result": result.to_json(),
         "falls": falls,
+        "penalties": penalty_reasons(worlds[0].log),
         "runswift_ns": np.asarray(runswift_ns, dtype=np.int64),
         "engine_ns": np.asarray(engine_ns, dtype=np.int64),
         "simple_ns": np.asarray(simple_ns, dtype=np.int64),
     }
+
+
+def penalty_reasons(log: Iterable[tuple[float, str]]) -> dict[str, dict[str, int]]:
+    """The referee's calls per team (A, B) by reason, from the world's log (the reason's
+    numbers, such as "10 s", are kept: each rule words its calls one way)."""
+    counts: dict[str, dict[str, int]] = {"A": {}, "B": {}}
+    for _, entry in log:
+        name, sep, reason = entry.partition(" penalised: ")
+        if sep and name[:1] in counts:
+            kinds = counts[name[:1]]
+            kinds[reason] = kinds.get(reason, 0) + 1
+    return counts
+
+
+def penalties_per_match(runs: list[dict[str, Any]], team: str) -> dict[str, float]:
+    """Mean calls per match against ``team``, by reason, most frequent first."""
+    totals: dict[str, int] = {}
+    for run in runs:
+        for reason, n in run["penalties"][team].items():
+            totals[reason] = totals.get(reason, 0) + n
+    ranked = sorted(totals.items(), key=lambda item: -item[1])
+    return {reason: n / len(runs) for reason, n in ranked}
 
 
 def cost_us(samples: list[np.ndarray]) -> dict[str, float]:
@@ -257,11 +283,14 @@ def summarise(runs: list[dict[str, Any]]) -> dict[str, Any]:
     return {
         "goals_for": mean_ci(a for a, _ in scores),
         "goals_against": mean_ci(b for _, b in scores),
+        "goal_difference": mean_ci(a - b for a, b in scores),
         "wins": sum(a > b for a, b in scores),
         "draws": sum(a == b for a, b in scores),
         "losses": sum(a < b for a, b in scores),
         "falls_runswift": mean_ci(r["falls"]["A"] for r in runs),
         "falls_simple": mean_ci(r["falls"]["B"] for r in runs),
+        "penalties_runswift": penalties_per_match(runs, "A"),
+        "penalties_simple": penalties_per_match(runs, "B"),
         "runswift_us_per_robot_tick": cost_us([r["runswift_ns"] for r in runs]),
         "runswift_engine_us_per_robot_tick": cost_us([r["engine_ns"] for r in runs]),
         "simple_us_per_robot_tick": cost_us([r["simple_ns"] for r in runs]),
@@ -276,21 +305,25 @@ def print_report(report: Mapping[str, Any]) -> None:
     print_header("rUNSWift 2010 (A) v simple (B)", report["header"])
     print("(a) outcome per match (mean [95 % bootstrap CI])")
     print()
-    print("| goals for | goals against | wins / draws / losses | falls A | falls B |")
-    print("|---|---|---|---|---|")
+    print("| goals for | goals against | goal difference | W / D / L | falls A | falls B |")
+    print("|---|---|---|---|---|---|")
     print(
         f"| {fmt_ci(s['goals_for'])} | {fmt_ci(s['goals_against'])} | "
+        f"{fmt_ci(s['goal_difference'])} | "
         f"{s['wins']} / {s['draws']} / {s['losses']} | {fmt_ci(s['falls_runswift'], 1)} | "
         f"{fmt_ci(s['falls_simple'], 1)} |"
     )
+    for team, key in (("rUNSWift (A)", "penalties_runswift"), ("simple (B)", "penalties_simple")):
+        calls = ", ".join(f"{reason} {n:.2f}" for reason, n in s[key].items()) or "none"
+        print(f"referee's calls per match against {team}: {calls}")
     print()
     print("(d) controller cost per robot per 10 ms tick (all ticks of all matches)")
     print()
     print("| controller | median µs | p99 µs | timed act() calls |")
     print("|---|---|---|---|")
     for label, key in (
-        ("rUNSWift (one engine, 3 robots; act ÷ robots)", "runswift_us_per_robot_tick"),
-        ("rUNSWift engine.tick alone ÷ robots", "runswift_engine_us_per_robot_tick"),
+        ("rUNSWift (one engine per robot)", "runswift_us_per_robot_tick"),
+        ("rUNSWift engine.tick alone", "runswift_engine_us_per_robot_tick"),
         ("simple (one engine per robot)", "simple_us_per_robot_tick"),
     ):
         c = s[key]
