@@ -33,14 +33,17 @@ def tick(engine: Engine, request: Any, **overrides: Any) -> Any:
     return engine.instance("Robot/Gait").state
 
 
-def test_a_request_makes_the_feet_move_and_none_holds_them() -> None:
+def test_a_request_makes_the_feet_move_and_a_tick_without_one_starts_again_from_standing() -> None:
+    """Without a request a keyframe motion (a kick, a get-up) had the legs: the old step is
+    meaningless afterwards (a robot that went on with it fell at once after each get-up)."""
     engine = generator()
     assert tick(engine, None).feet == STANDING_FEET
     for _ in range(60):
         moving = tick(engine, (0.04, 0.0, 0.0, 0.0))
     assert not moving.standing and moving.feet != STANDING_FEET
-    held = tick(engine, None)
-    assert held.feet == moving.feet and held.phase == moving.phase
+    again = tick(engine, None)
+    assert again.standing and again.feet == STANDING_FEET
+    assert tick(engine, (0.04, 0.0, 0.0, 0.0)).phase < moving.phase
 
 
 def test_a_fall_or_a_placement_starts_the_gait_again_from_standing() -> None:

@@ -56,9 +56,10 @@ class _GaitMemory:
 
 
 def gait(game: Module, fallen: Module, cop: Module) -> Module:
-    """The robot's walk generator: advances one tick on the last request (a tick without one
-    holds the feet where they were: a keyframe motion has the legs), and starts again from
-    standing after a fall or when the handlers placed the robot."""
+    """The robot's walk generator: advances one tick on the last request, and starts again
+    from standing after a tick without one (a keyframe motion, a kick or a get-up, had the
+    legs; the generator is not even sensed then, so it cannot have followed them), after a
+    fall, and when the handlers placed the robot."""
 
     def observe(
         m: _GaitMemory,
@@ -68,10 +69,10 @@ def gait(game: Module, fallen: Module, cop: Module) -> Module:
         centre: float | None,
     ) -> GaitState:
         walk = m.walk
-        if lying is not None or info.placed is not None:
+        if request is None or lying is not None or info.placed is not None:
             walk.reset()
             m.feet = STANDING_FEET
-        elif request is not None:
+        else:
             forward, left, turn, power = request
             m.feet = walk.feet(TICK, forward, left, turn, coronal_cop=centre, power=power)
         return GaitState(walk.stance, walk.phase, m.feet, walk.standing)
