@@ -224,7 +224,8 @@ def test_runswift_plays_records_its_trees_and_tree_shows_one_robot(
     tree = json.loads(capsys.readouterr().out)
     paths = [n["path"] for n in tree["nodes"]]
     assert paths[0] == "GameController"
-    assert all(p == "GameController" or p.startswith("GameController/Player3") for p in paths)
+    root = ("GameController", "GameController/GameState")
+    assert all(p in root or p.startswith("GameController/Player3") for p in paths)
     assert any(p.endswith("LKneePitch") for p in paths), "down to the leg motors"
 
 
@@ -239,10 +240,8 @@ def test_tree_live_and_its_errors(capsys: pytest.CaptureFixture[str]) -> None:
             main(["tree", *wrong])
         assert stop.value.code == 2
         assert message in capsys.readouterr().err
-    assert (
-        main(["soccer", "--team-a", "runswift2010", "--processes", "--mode", "hierarchical"]) == 2
-    )
-    assert "--mode: not with --processes (in-process only)" in capsys.readouterr().err
+    assert main(["soccer", "--team-a", "runswift2010", "--processes", "--trace", "t.jsonl"]) == 2
+    assert "--trace: not with --processes (in-process only)" in capsys.readouterr().err
 
 
 def test_graph_runswift2010_is_the_whole_task_graph(tmp_path: Path) -> None:
