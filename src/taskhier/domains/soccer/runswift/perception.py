@@ -368,6 +368,7 @@ def centre_of_pressure() -> Module:
 class _BoardMemory:
     team_number: int
     board: TeammateBoard | None = None
+    field_players: tuple[int, ...] = ()
 
 
 def teammates(team_number: int) -> Module:
@@ -379,10 +380,10 @@ def teammates(team_number: int) -> Module:
         board = m.board
         if board is None:
             board = m.board = TeammateBoard(m.team_number, player)
+            m.field_players = tuple(q for q in PLAYERS if q not in (GOALIE, player))
         for packet in packets:
             board.feed(packet, now)
-        among = tuple(q for q in PLAYERS if q not in (GOALIE, player))
-        return board.nearest_ball_distance(now, among)
+        return board.nearest_ball_distance(now, m.field_players)
 
     return Module(
         "Teammates",
