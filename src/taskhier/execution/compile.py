@@ -16,7 +16,8 @@ from taskhier.core.hierarchy import ARGUMENT
 if TYPE_CHECKING:
     from taskhier.execution.instance import Instance
 
-#: How the file name of every generated `sense()` starts (the instance path follows).
+#: How the file name of every generated `sense()` starts (the instance path follows); every
+#: generated function's file name starts with ``"<taskhier "``.
 SENSE_FILE = "<taskhier sense "
 
 
@@ -27,7 +28,7 @@ def compile_sense(inst: Instance) -> Callable[[], None]:
         "engine": inst.engine,
         "observe": inst.observe,
         "partition": inst.partition,
-        "missing": _missing_sensor,
+        "missing": missing_sensor,
         "argument": read_argument,
     }
     body = ["tick = engine.tick_no", "inst.sensed = tick"]
@@ -102,7 +103,7 @@ def read_argument(inst: Instance, name: str) -> Any:
     return value
 
 
-def _missing_sensor(inst: Instance, names: tuple[str, ...], error: KeyError) -> None:
+def missing_sensor(inst: Instance, names: tuple[str, ...], error: KeyError) -> None:
     """Turn a KeyError for an absent sensor into an error naming the reader."""
     provided = inst.engine.sensors
     for name in names:

@@ -13,6 +13,7 @@ from taskhier.core.actions import Action, Concurrent, Invoke, Primitive
 from taskhier.core.errors import ExecutionError
 from taskhier.core.hierarchy import ARGUMENT, Hierarchy
 from taskhier.execution.clock import Clock, StepClock
+from taskhier.execution.codegen import compile_engine
 from taskhier.execution.failures import explain
 from taskhier.execution.instance import EXITED, INTERRUPTED, Instance
 from taskhier.execution.plans import RUNNING, Plan
@@ -38,7 +39,13 @@ class Engine:
     `mode` is polling (every active level re-decides every tick) or hierarchical (a running
     child keeps control until its exit). With `trace=True` each tick's execution tree is kept
     for `record()`. The clock is read once per tick; the default StepClock is deterministic.
+    With `compiled=True` (the default) every instance runs a function generated for it when
+    the engine is built; `compiled=False` interprets the same rules step by step, for
+    debugging (the same commands, traces, states and errors, only slower).
     """
+
+    #: What `compiled=None` means; tests switch it to run every rule on both paths.
+    compiled_by_default = True
 
     def __init__(
         self,
@@ -49,6 +56,7 @@ class Engine:
         trace: bool = False,
         max_redecisions: int = 16,
         check_sensors: bool = False,
+        compiled: bool | None = None,
     ) -> None:
         self.hierarchy = hierarchy
         self.mode = _mode(mode)
@@ -69,6 +77,9 @@ class Engine:
         self.root = Instance(self, hierarchy, hierarchy.root, hierarchy.root.name, None)
         self._root_call = Invoke(hierarchy.root)
         self._by_path = {inst.path: inst for inst in self.root.walk()}
+        self.compiled = Engine.compiled_by_default if compiled is None else bool(compiled)
+        if self.compiled:
+            compile_engine(self)
         self.tick_no = 0
         self.time = 0.0
         self.interruptions = 0
@@ -197,36 +208,39 @@ class Engine:
         """The execution tree of the last tick (requires `trace=True`)."""
         if self.raw is None:
             raise ExecutionError("tracing is off: build the Engine with trace=True")
-        nodes: list[NodeRecord] = []
-        command = self.command
-        for inst, state, block, action, status in (n for n in self.raw if n is not None):
-            nodes.append(
-                NodeRecord(
-                    path=inst.path,
-                    module=inst.module.name,
-                    state=state,
-                    block=block,
-                    action=None if action is None else action.name,
-                    status=status,
-                )
+        return TickRecord.deferred(self.tick_no, self.time, self.raw, dict(self.command), _nodes)
+
+
+def _nodes(raw: list[RawNode | None], command: dict[str, Any]) -> tuple[NodeRecord, ...]:
+    """The NodeRecords of a tick's raw execution tree: one per instance, and one per
+    primitive part of a running ⊗ (with the value it wrote)."""
+    nodes: list[NodeRecord] = []
+    for inst, state, block, action, status in (n for n in raw if n is not None):
+        nodes.append(
+            NodeRecord(
+                path=inst.path,
+                module=inst.module.name,
+                state=state,
+                block=block,
+                action=None if action is None else action.name,
+                status=status,
             )
-            if isinstance(action, Concurrent) and status not in (EXITED, INTERRUPTED):
-                for part in action.parts:
-                    if isinstance(part, Primitive):
-                        effector = inst.prefix + part.effector
-                        nodes.append(
-                            NodeRecord(
-                                path=f"{inst.path}/{part.name}",
-                                module=PRIMITIVE,
-                                state=command.get(effector),
-                                block=None,
-                                action=effector,
-                                status=status,
-                            )
-                        )
-        return TickRecord(
-            tick=self.tick_no, time=self.time, nodes=tuple(nodes), command=dict(command)
         )
+        if isinstance(action, Concurrent) and status not in (EXITED, INTERRUPTED):
+            for part in action.parts:
+                if isinstance(part, Primitive):
+                    effector = inst.prefix + part.effector
+                    nodes.append(
+                        NodeRecord(
+                            path=f"{inst.path}/{part.name}",
+                            module=PRIMITIVE,
+                            state=command.get(effector),
+                            block=None,
+                            action=effector,
+                            status=status,
+                        )
+                    )
+    return tuple(nodes)
 
 
 def _mode(mode: Mode | str) -> Mode:

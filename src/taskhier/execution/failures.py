@@ -14,6 +14,7 @@ from types import CodeType, FrameType, FunctionType, TracebackType
 from typing import Any
 
 from taskhier.core.errors import ExecutionError, ModuleError, module_error
+from taskhier.execution.codegen import GENERATED, STAGES
 from taskhier.execution.compile import SENSE_FILE, read_argument
 from taskhier.execution.instance import Instance
 from taskhier.execution.plans import PrimitivePlan, SequentialPlan
@@ -41,7 +42,7 @@ def locate(tb: TracebackType | None) -> Where | None:
     (an engine frame whose callee is itself engine code did not call user code)."""
     found = None
     while tb is not None:
-        here = _stage(tb.tb_frame)
+        here = _stage(tb.tb_frame, tb.tb_lineno)
         following = tb.tb_next
         if here is not None and (following is None or not _in_engine(following.tb_frame)):
             found = here
@@ -49,13 +50,16 @@ def locate(tb: TracebackType | None) -> Where | None:
     return found
 
 
-def _stage(frame: FrameType) -> Where | None:
+def _stage(frame: FrameType, line: int) -> Where | None:
     code = frame.f_code
     reader = _READERS.get(code)
     if reader is not None:
         return reader(frame.f_locals)
     if code.co_filename.startswith(SENSE_FILE):
         return _sensing(frame)
+    if code.co_filename.startswith(GENERATED):
+        stage = frame.f_globals[STAGES].get(line)
+        return None if stage is None else (frame.f_globals["inst"], stage)
     return None
 
 
@@ -73,7 +77,7 @@ def _sensing(frame: FrameType) -> Where:
 
 def _in_engine(frame: FrameType) -> bool:
     name = frame.f_code.co_filename
-    return name.startswith(SENSE_FILE) or os.path.dirname(os.path.abspath(name)) == _PACKAGE
+    return name.startswith(GENERATED) or os.path.dirname(os.path.abspath(name)) == _PACKAGE
 
 
 def _closures(outer: Callable[..., Any], reader: _Reader, *names: str) -> dict[CodeType, _Reader]:

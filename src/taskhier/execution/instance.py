@@ -69,6 +69,7 @@ class Instance:
         "period",
         "plans",
         "prefix",
+        "run",
         "running",
         "sense",
         "sensed",
@@ -123,6 +124,9 @@ class Instance:
         self.period = module.period
         self.decided = _NEVER
         self.sense: Callable[[], None] = compile_sense(self)
+        self.run: Callable[[], int] = self.interpret
+        """One tick of this instance; the engine may replace it by a function generated
+        for this instance (`execution/codegen.py`) that does the same."""
         self.state: Any = None
         self.block: Any = None
         self.sensed = _NEVER
@@ -201,12 +205,7 @@ class Instance:
             )
             return lambda: only
 
-        def unknown(action: Any) -> ExecutionError:
-            return ExecutionError(
-                f"{self.path}: policy chose {action!r} in state {self.state!r}, which is not "
-                f"one of the actions module {module.name!r} declares"
-            )
-
+        unknown = self.unknown
         if isinstance(policy, InstancePolicy):
             choose = policy.choose
 
@@ -225,9 +224,7 @@ class Instance:
                 try:
                     return plans[table[self.state]]
                 except KeyError:
-                    raise ExecutionError(
-                        f"{self.path}: policy table has no action for state {self.state!r}"
-                    ) from None
+                    raise self.no_entry() from None
 
             return from_table
         available = module.available
@@ -261,13 +258,28 @@ class Instance:
             if plan is None:
                 raise unknown(action)
             if action not in available(state):
-                raise ExecutionError(
-                    f"{self.path}: policy chose {action.name} in state {state!r}, but it is "
-                    "not available there"
-                )
+                raise self.unavailable(action)
             return plan
 
         return checked
+
+    def unknown(self, action: Any) -> ExecutionError:
+        """The error for a policy that chose an action its module does not declare."""
+        return ExecutionError(
+            f"{self.path}: policy chose {action!r} in state {self.state!r}, which is not "
+            f"one of the actions module {self.module.name!r} declares"
+        )
+
+    def no_entry(self) -> ExecutionError:
+        """The error for a policy table without an action for the current state."""
+        return ExecutionError(f"{self.path}: policy table has no action for state {self.state!r}")
+
+    def unavailable(self, action: Action) -> ExecutionError:
+        """The error for a policy that chose an action not available in the current state."""
+        return ExecutionError(
+            f"{self.path}: policy chose {action.name} in state {self.state!r}, but it is "
+            "not available there"
+        )
 
     # ----------------------------------------------------------------- control
     def start(self, call: Invoke) -> None:
@@ -303,8 +315,8 @@ class Instance:
                     break
             self.exit_found = found
 
-    def run(self) -> int:
-        """One tick of this instance: check exits, decide (per mode), step the action."""
+    def interpret(self) -> int:
+        """One tick of this instance, interpreted: check exits, decide (per mode), step."""
         engine = self.engine
         if self.sensed != engine.tick_no:
             self.sense()
@@ -338,18 +350,26 @@ class Instance:
                 self.exiting = False
         else:
             chosen = plan  # type: ignore[assignment]
+        if chosen is not plan:
+            self._switch(chosen)
+        outcome = chosen.step()
+        if outcome == RUNNING:
+            if slot >= 0:
+                trace[slot] = (self, self.state, self.block, chosen.action, status)  # type: ignore[index]
+            return RUNNING
+        return self.settle(chosen, outcome, slot, status)
+
+    def settle(self, chosen: Plan, outcome: int, slot: int, status: str) -> int:
+        """The rest of a tick after the chosen plan stepped without running on: drop a
+        finished plan, exit, or re-decide in the same tick when the plan did not act.
+
+        `slot` is this instance's place in the tick's trace (-1 untraced)."""
+        engine = self.engine
+        trace = engine.raw
         attempts = 0
         while True:
-            if chosen is not plan:
-                self._switch(chosen)
-                plan = chosen
-            outcome = chosen.step()
-            if outcome == RUNNING:
-                if slot >= 0:
-                    trace[slot] = (self, self.state, self.block, chosen.action, status)  # type: ignore[index]
-                return RUNNING
             if not chosen.instant:
-                self.running = plan = None
+                self.running = None
                 for kid in chosen.children():
                     if kid.active:
                         self.lingering = chosen
@@ -369,6 +389,13 @@ class Instance:
             chosen = self.decide()
             self.decided = engine.tick_no
             self.exiting = False
+            if chosen is not self.running:
+                self._switch(chosen)
+            outcome = chosen.step()
+            if outcome == RUNNING:
+                if slot >= 0:
+                    trace[slot] = (self, self.state, self.block, chosen.action, status)  # type: ignore[index]
+                return RUNNING
         raise ExecutionError(
             f"{self.path}: in state {self.state!r} the policy kept choosing actions that end "
             f"at once ({engine.max_redecisions} times in tick {engine.tick_no}); the last was "

@@ -28,16 +28,19 @@ STOPPED = 3
 class Plan(ABC):
     """Base plan: the action it runs and the instance that owns it.
 
-    `instant` plans (primitive, null) last one tick and are re-decided every tick in both
-    modes; they stay the owner's running plan only so that it can be inspected.
+    `instant` plans (primitive, null, a ⊗ of primitives) last one tick and are re-decided
+    every tick in both modes; they stay the owner's running plan only so that it can be
+    inspected. `go` is what a compiled instance calls to step the plan: `step` itself, or a
+    function generated for it (`execution/codegen.py`) that does the same.
     """
 
-    __slots__ = ("action", "owner")
+    __slots__ = ("action", "go", "owner")
     instant = False
 
     def __init__(self, owner: Instance, action: Action) -> None:
         self.owner = owner
         self.action = action
+        self.go: Callable[[], int] = self.step
 
     def start(self) -> None:
         """Called when the owner switches to this plan."""
@@ -192,9 +195,14 @@ class SequentialPlan(Plan):
 
 
 class ConcurrentPlan(Plan):
-    """⊗: all children at once, ended by the ALL, ANY or CONTINUE termination scheme."""
+    """⊗: all children at once, ended by the ALL, ANY or CONTINUE termination scheme.
 
-    __slots__ = ("calls", "kids", "leaves", "scheme")
+    An ALL ⊗ made only of primitives (a robot's motors) completes in the tick it starts, so
+    for an owner that decides every tick it is `instant`, like one primitive: it stays the
+    running plan instead of being dropped, switched to and started again each tick.
+    """
+
+    __slots__ = ("calls", "instant", "kids", "leaves", "scheme")
 
     def __init__(
         self,
@@ -210,6 +218,7 @@ class ConcurrentPlan(Plan):
         self.calls = tuple(calls)
         self.leaves = tuple(leaves)
         self.scheme = scheme
+        self.instant = not self.kids and scheme is Scheme.ALL and owner.module.period == 1
 
     def start(self) -> None:
         keep = self.scheme is Scheme.CONTINUE

@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 import json
-from collections.abc import Iterator
+from collections.abc import Callable, Iterator
 from dataclasses import dataclass
 from enum import Enum
 from pathlib import Path
@@ -34,14 +34,89 @@ class NodeRecord:
         return head if sep else None
 
 
-@dataclass(frozen=True, slots=True)
 class TickRecord:
-    """The execution tree of one tick and the joint command it produced."""
+    """The execution tree of one tick and the joint command it produced (immutable).
 
-    tick: int
-    time: float
-    nodes: tuple[NodeRecord, ...]
-    command: dict[str, Any]
+    An engine's `record()` keeps the tick's raw tree and makes its `NodeRecord`s only when
+    `nodes` is first read, so recording every tick costs little when few trees are read.
+    """
+
+    __slots__ = ("_command", "_convert", "_nodes", "_raw", "_tick", "_time")
+
+    def __init__(
+        self, tick: int, time: float, nodes: tuple[NodeRecord, ...], command: dict[str, Any]
+    ) -> None:
+        self._tick = tick
+        self._time = time
+        self._nodes: tuple[NodeRecord, ...] | None = nodes
+        self._command = command
+        self._raw: Any = None
+        self._convert: Callable[[Any, dict[str, Any]], tuple[NodeRecord, ...]] | None = None
+
+    @classmethod
+    def deferred(
+        cls,
+        tick: int,
+        time: float,
+        raw: Any,
+        command: dict[str, Any],
+        convert: Callable[[Any, dict[str, Any]], tuple[NodeRecord, ...]],
+    ) -> TickRecord:
+        """A record whose nodes are `convert(raw, command)`, made when first read."""
+        record = cls.__new__(cls)
+        record._tick = tick
+        record._time = time
+        record._nodes = None
+        record._command = command
+        record._raw = raw
+        record._convert = convert
+        return record
+
+    @property
+    def tick(self) -> int:
+        """The engine's tick number."""
+        return self._tick
+
+    @property
+    def time(self) -> float:
+        """The clock's time of the tick."""
+        return self._time
+
+    @property
+    def command(self) -> dict[str, Any]:
+        """The joint command of the tick, by effector."""
+        return self._command
+
+    @property
+    def nodes(self) -> tuple[NodeRecord, ...]:
+        """The instances that took part in the tick, top-down."""
+        nodes = self._nodes
+        if nodes is None:
+            assert self._convert is not None
+            nodes = self._nodes = self._convert(self._raw, self._command)
+            self._raw = self._convert = None
+        return nodes
+
+    def __eq__(self, other: object) -> bool:
+        if not isinstance(other, TickRecord):
+            return NotImplemented
+        return (self.tick, self.time, self.nodes, self.command) == (
+            other.tick,
+            other.time,
+            other.nodes,
+            other.command,
+        )
+
+    __hash__ = None  # type: ignore[assignment]
+
+    def __repr__(self) -> str:
+        return (
+            f"TickRecord(tick={self.tick!r}, time={self.time!r}, nodes={self.nodes!r}, "
+            f"command={self.command!r})"
+        )
+
+    def __reduce__(self) -> tuple[Any, ...]:
+        return (TickRecord, (self.tick, self.time, self.nodes, self.command))
 
     def node(self, path: str) -> NodeRecord | None:
         """The record of the instance at `path` in this tick, if it took part."""
