@@ -201,7 +201,9 @@ def _compile_plan(plan: Plan, checked: bool) -> None:
         isinstance(plan, ConcurrentPlan) and plan.instant
     ):
         plan.go = _compile_writes(plan, checked)
-    elif isinstance(plan, ConcurrentPlan) and plan.scheme is not Scheme.ALL:
+    elif isinstance(plan, ConcurrentPlan) and plan.scheme is Scheme.ALL:
+        plan.go = _compile_all(plan, checked)
+    elif isinstance(plan, ConcurrentPlan):
         plan.go = _compile_concurrent(plan, checked)
 
 
@@ -268,6 +270,32 @@ def _compile_concurrent(plan: ConcurrentPlan, checked: bool) -> Callable[[], int
         src.add(f"return end(plan, ({', '.join(outcomes)},))")
     else:
         src.add("return 0")
+    return src.build("go", f"{GENERATED}go {owner.path} {plan.action.name}>", env)
+
+
+def _compile_all(plan: ConcurrentPlan, checked: bool) -> Callable[[], int]:
+    """`go()` of an ALL ⊗ with children (the same as `ConcurrentPlan._step_all`): unless
+    every child's exit holds, the children at their exits wait and the others run."""
+    owner = plan.owner
+    env: dict[str, Any] = {"inst": owner, "engine": owner.engine, "plan": plan}
+    src = Source("def go():")
+    leaves = _leaves(plan)
+    if leaves:
+        src.add("command = engine.command")
+        _write_lines(src, env, leaves, checked, "inst.state")
+    src.add("tick = engine.tick_no")
+    for index, kid in enumerate(plan.kids):
+        env[f"k{index}"] = kid
+        env[f"run{index}"] = kid.run
+        src.add(f"if k{index}.sensed != tick: k{index}.sense()")
+        src.block(f"if k{index}.exit_found is not None:")
+    src.add("return plan._finish_all(plan.kids)")
+    src.depth = 1
+    for index in range(len(plan.kids)):
+        src.add(f"if k{index}.sensed != tick: k{index}.sense()")
+        src.add(f"if k{index}.exit_found is None: run{index}()")
+        src.add(f"else: k{index}.wait()")
+    src.add("return 0")
     return src.build("go", f"{GENERATED}go {owner.path} {plan.action.name}>", env)
 
 
