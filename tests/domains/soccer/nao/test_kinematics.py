@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+import pickle
 
 import pytest
 from hypothesis import given, settings
@@ -14,6 +15,7 @@ from taskhier.domains.soccer.nao.kinematics import (
     ANKLE_HEIGHT,
     HIP_OFFSET_Y,
     LEG_LENGTH,
+    JointReadings,
     foot_position,
     leg_ik,
     leg_stance,
@@ -93,3 +95,20 @@ def test_both_legs_stance_agrees_with_each_foot_and_inverts_both_legs_ik() -> No
     assert stance_of(in_order) == stance
     with pytest.raises(ValueError, match="21"):
         leg_stance([0.0] * 20)
+
+
+def test_joint_readings_give_the_kinematics_of_their_angles() -> None:
+    angles = [0.01 * (i + 1) for i in range(N_JOINTS)]
+    readings = JointReadings(angles)
+    assert readings == dict(zip(JOINTS, angles, strict=True))
+    assert leg_stance(readings) == leg_stance(dict(readings)) == stance_of(angles)
+    for leg in ("L", "R"):
+        assert foot_position(leg, readings) == foot_position(leg, dict(readings))
+    assert leg_stance(readings) is leg_stance(readings)
+
+
+def test_joint_readings_survive_pickling() -> None:
+    readings = JointReadings([0.02] * N_JOINTS)
+    copy = pickle.loads(pickle.dumps(readings))
+    assert type(copy) is JointReadings and copy == readings
+    assert copy.stance == readings.stance

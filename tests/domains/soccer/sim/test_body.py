@@ -452,3 +452,28 @@ def test_a_walking_robot_carried_elsewhere_keeps_walking() -> None:
     assert carried.fallen is None
     assert math.hypot(carried.x - 1.0, carried.y + 0.5) > 0.05, "it walked on from there"
     assert abs(math.remainder(carried.theta - 2.0, 2 * math.pi)) < 0.2
+
+
+def test_the_feet_follow_the_body_wherever_it_is_moved() -> None:
+    body, js = standing()
+    js.command(legs(lx=0.03))
+    body.step(DT, js)
+    lx, ly, lyaw, rx, ry, ryaw, _, _ = js.stance()
+    under_hips = (0.0, HIP_OFFSET_Y, 0.0, 0.0, -HIP_OFFSET_Y, 0.0)
+
+    def expected(stance: tuple[float, ...]) -> tuple[tuple[float, float, float], ...]:
+        c, s = math.cos(body.theta), math.sin(body.theta)
+        return tuple(
+            (body.x + c * fx - s * fy, body.y + s * fx + c * fy, body.theta + fyaw)
+            for fx, fy, fyaw in (stance[0:3], stance[3:6])
+        )
+
+    for move, stance in (
+        (lambda: None, (lx, ly, lyaw, rx, ry, ryaw)),
+        (lambda: body.slide(0.1, -0.05), (lx, ly, lyaw, rx, ry, ryaw)),
+        (lambda: body.carry(1.0, 0.5, 1.0), (lx, ly, lyaw, rx, ry, ryaw)),
+        (lambda: body.place(-1.0, 0.2, -2.0), under_hips),
+    ):
+        move()
+        assert body.feet() == expected(stance)
+        assert (body.foot_pose("L"), body.foot_pose("R")) == expected(stance)

@@ -8,6 +8,7 @@ import numpy as np
 import pytest
 
 from taskhier.domains.soccer.nao.joints import HIGH, INDEX, LIMITS, LOW, MAX_SPEED, N_JOINTS
+from taskhier.domains.soccer.nao.kinematics import leg_stance
 from taskhier.domains.soccer.sim.joints import JointState
 
 
@@ -87,3 +88,17 @@ def test_set_teleports_within_limits() -> None:
     assert js.targets[INDEX["LKneePitch"]] == pytest.approx(0.7)
     assert not js.clipped
     assert js.as_dict()["LKneePitch"] == pytest.approx(0.7)
+
+
+def test_readings_carry_the_kinematics_of_the_angles_they_read() -> None:
+    js = JointState()
+    js.command({"LHipPitch": -0.4, "LKneePitch": 0.8, "RHipRoll": -0.1})
+    js.advance(0.01)
+    stance = js.stance()
+    readings = js.readings()
+    assert readings == js.as_dict() and readings.stance is stance
+    assert stance == leg_stance(js.as_dict())
+    js.set({"LKneePitch": 0.2})
+    assert js.readings().stance == leg_stance(js.as_dict()) != stance
+    js.advance(0.01)
+    assert js.angle_list() == js.angles.tolist()

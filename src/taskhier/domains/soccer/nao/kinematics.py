@@ -20,11 +20,11 @@ from __future__ import annotations
 
 import math
 from collections.abc import Mapping, Sequence
-from typing import Final, Literal
+from typing import Any, Final, Literal
 
 import numpy.typing as npt
 
-from taskhier.domains.soccer.nao.joints import INDEX, joint_angles
+from taskhier.domains.soccer.nao.joints import INDEX, JOINTS, joint_angles
 
 Leg = Literal["L", "R"]
 
@@ -72,6 +72,13 @@ def foot_position(
     body. ``joints`` may be a name → angle mapping (missing joints count as 0) or 21 angles in
     :data:`~taskhier.domains.soccer.nao.joints.JOINTS` order (e.g. measured ones).
     """
+    if type(joints) is JointReadings:
+        st = joints.stance
+        if leg == "L":
+            return st[0], st[1], st[6], st[2]
+        if leg == "R":
+            return st[3], st[4], st[7], st[5]
+        raise ValueError(f"leg must be 'L' or 'R', got {leg!r}")
     a = joint_angles(joints)
     hyp = a[_I_HYP]
     if leg == "L":
@@ -99,7 +106,34 @@ def stance_of(angles: Sequence[float]) -> Stance:
 def leg_stance(joints: Mapping[str, float] | npt.ArrayLike) -> Stance:
     """Forward kinematics of both legs at once: each foot's ``(forward, left, yaw)`` relative
     to the pelvis, then the left and right legs' vertical extents (see :func:`foot_position`)."""
+    if type(joints) is JointReadings:
+        return joints.stance
     return stance_of(joint_angles(joints))
+
+
+class JointReadings(dict[str, float]):
+    """Measured angles by joint name, as a sensor frame carries them, that also keep the
+    angles in :data:`~taskhier.domains.soccer.nao.joints.JOINTS` order and their
+    :func:`stance_of`, worked out at most once however many of the robot's modules ask
+    (the simulator passes on what its body computed from the same angles). Read-only."""
+
+    __slots__ = ("_stance", "angles")
+
+    def __init__(self, angles: Sequence[float], stance: Stance | None = None) -> None:
+        super().__init__(zip(JOINTS, angles, strict=True))
+        self.angles = angles
+        self._stance = stance
+
+    @property
+    def stance(self) -> Stance:
+        """Both legs' forward kinematics (see :func:`leg_stance`)."""
+        stance = self._stance
+        if stance is None:
+            stance = self._stance = stance_of(self.angles)
+        return stance
+
+    def __reduce__(self) -> tuple[Any, ...]:
+        return JointReadings, (list(self.angles), self._stance)
 
 
 # --- inverse kinematics -------------------------------------------------------------------

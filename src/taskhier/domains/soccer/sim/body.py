@@ -75,7 +75,7 @@ from taskhier.domains.soccer.nao.fall import FallSide
 from taskhier.domains.soccer.nao.getup import GETUP_BACK, GETUP_FRONT
 from taskhier.domains.soccer.nao.joints import HIGH, INDEX, JOINTS, LOW, FloatArray
 from taskhier.domains.soccer.nao.keyframes import Keyframes
-from taskhier.domains.soccer.nao.kinematics import HIP_OFFSET_Y, LEG_LENGTH, Leg, stance_of
+from taskhier.domains.soccer.nao.kinematics import HIP_OFFSET_Y, LEG_LENGTH, Leg
 from taskhier.domains.soccer.nao.support import load_share, support_motion
 from taskhier.domains.soccer.nao.sway import SLIP, SWAY_DAMPING, SWAY_OMEGA
 from taskhier.domains.soccer.sim.joints import JointState
@@ -123,6 +123,8 @@ GETUP_TOLERANCE: Final = 0.15
 GETUP_MIN_FRACTION: Final = 0.8
 
 _I_HYP: Final = INDEX["LHipYawPitch"]
+#: World ``(x, y, yaw)`` of the left and the right foot.
+FeetPoses = tuple[tuple[float, float, float], tuple[float, float, float]]
 
 _HALF_X: Final = SOLE_LENGTH / 2.0 + FALL_MARGIN
 _HALF_Y: Final = SOLE_WIDTH / 2.0 + FALL_MARGIN
@@ -157,7 +159,32 @@ def _clip_slab(lo: float, hi: float, p: float, d: float, half: float) -> tuple[f
     a1, a2 = (p - half) / d, (p + half) / d
     if a1 > a2:
         a1, a2 = a2, a1
-    return max(lo, a1), min(hi, a2)
+    return (a1 if a1 > lo else lo), (a2 if a2 < hi else hi)
+
+
+def _fsr_grid(pos: dict[str, tuple[float, float]]) -> tuple[float, ...]:
+    """The numbers :meth:`RobotBody._foot_fsr` interpolates with, for one foot's sensors:
+    the rear row's x and the rows' spacing, then each row's right sensor's y and width."""
+    fl, fr, rl, rr = pos["FL"], pos["FR"], pos["RL"], pos["RR"]
+    x_front = 0.5 * (fl[0] + fr[0])
+    x_rear = 0.5 * (rl[0] + rr[0])
+    return x_rear, x_front - x_rear, fr[1], fl[1] - fr[1], rr[1], rl[1] - rr[1]
+
+
+_FSR_GRID_LEFT: Final = _fsr_grid(FSR_LEFT)
+_FSR_GRID_RIGHT: Final = _fsr_grid(FSR_RIGHT)
+
+
+def _unit(v: float) -> float:
+    """``min(1.0, max(0.0, v))`` without the two calls (the same result, NaN included)."""
+    v = v if v > 0.0 else 0.0
+    return v if v < 1.0 else 1.0
+
+
+def _fsr(v: float) -> float:
+    """``min(FSR_MAX, max(0.0, v))``: a force sensor's range."""
+    v = v if v > 0.0 else 0.0
+    return v if v < FSR_MAX else FSR_MAX
 
 
 class RobotBody:
@@ -176,6 +203,8 @@ class RobotBody:
         "_cop_vx",
         "_cop_vy",
         "_fall_t",
+        "_feet",
+        "_feet_key",
         "_getup_k",
         "_getup_t1",
         "_prev",
@@ -211,6 +240,8 @@ class RobotBody:
         self._acc_x = 0.0
         self._acc_y = 0.0
         self._prev: tuple[float, float, float, float, float, float] | None = None
+        self._feet: FeetPoses = ((0.0, 0.0, 0.0), (0.0, 0.0, 0.0))
+        self._feet_key: tuple[float, float, float, object] | None = None
         self._fall_t = 0.0
         self._getup_k = 0
         self._getup_t1 = 0.0
@@ -309,8 +340,8 @@ class RobotBody:
         if self.fallen is not None:
             self._step_fallen(dt, joints.angles)
             return
-        a = joints.angles.tolist()
-        stance = stance_of(a)
+        a = joints.angle_list()
+        stance = joints.stance()
         lx, ly, _, rx, ry, _, lh, rh = stance
         hyp = a[_I_HYP]
         wl = load_share(lh, rh)
@@ -446,16 +477,31 @@ class RobotBody:
 
     def foot_pose(self, leg: Leg) -> tuple[float, float, float]:
         """World ``(x, y, yaw)`` of a foot's ankle ground point (as of the last step)."""
-        if leg not in ("L", "R"):
-            raise ValueError(f"leg must be 'L' or 'R', got {leg!r}")
-        prev = self._prev
+        if leg == "L":
+            return self.feet()[0]
+        if leg == "R":
+            return self.feet()[1]
+        raise ValueError(f"leg must be 'L' or 'R', got {leg!r}")
+
+    def feet(self) -> FeetPoses:
+        """:meth:`foot_pose` of the left and the right foot, worked out once per body pose
+        and stance (the world, the ball and the foot sensors all ask each tick)."""
+        x, y, theta, prev = self.x, self.y, self.theta, self._prev
+        key = self._feet_key
+        if key is not None and key[3] is prev and key[0] == x and key[1] == y and key[2] == theta:
+            return self._feet
         if prev is None:
-            fx, fy, fyaw = 0.0, HIP_OFFSET_Y if leg == "L" else -HIP_OFFSET_Y, 0.0
-        else:
-            fx, fy, fyaw = prev[0:3] if leg == "L" else prev[3:6]
-        c = math.cos(self.theta)
-        s = math.sin(self.theta)
-        return self.x + c * fx - s * fy, self.y + s * fx + c * fy, self.theta + fyaw
+            prev = (0.0, HIP_OFFSET_Y, 0.0, 0.0, -HIP_OFFSET_Y, 0.0)
+        c = math.cos(theta)
+        s = math.sin(theta)
+        lx, ly, lyaw, rx, ry, ryaw = prev
+        feet = (
+            (x + c * lx - s * ly, y + s * lx + c * ly, theta + lyaw),
+            (x + c * rx - s * ry, y + s * rx + c * ry, theta + ryaw),
+        )
+        self._feet_key = (x, y, theta, self._prev)
+        self._feet = feet
+        return feet
 
     def cop_relative(self, leg: Leg) -> tuple[float, float]:
         """The COP in a foot's ankle frame: ``(forward, left)``."""
@@ -478,32 +524,33 @@ class RobotBody:
             ey = ly - ry
             n = ex * ex + ey * ey
             lam = 0.5 if n <= 0.0 else ((self.cop_x - rx) * ex + (self.cop_y - ry) * ey) / n
-            wl = min(1.0, max(0.0, lam))
+            wl = _unit(lam)
         return WEIGHT * wl, WEIGHT * (1.0 - wl)
 
     def foot_sensors(self) -> dict[str, tuple[float, float, float, float]]:
         """Force sensor readings (N): ``{"L": (FL, FR, RL, RR), "R": (FL, FR, RL, RR)}``."""
         load_l, load_r = self.foot_loads()
         return {
-            "L": self._foot_fsr("L", load_l, FSR_LEFT),
-            "R": self._foot_fsr("R", load_r, FSR_RIGHT),
+            "L": self._foot_fsr("L", load_l, _FSR_GRID_LEFT),
+            "R": self._foot_fsr("R", load_r, _FSR_GRID_RIGHT),
         }
 
     def _foot_fsr(
-        self, leg: Leg, load: float, pos: dict[str, tuple[float, float]]
+        self, leg: Leg, load: float, grid: tuple[float, ...]
     ) -> tuple[float, float, float, float]:
         if load <= 0.0:
             return 0.0, 0.0, 0.0, 0.0
         px, py = self.cop_relative(leg)
-        fl, fr, rl, rr = pos["FL"], pos["FR"], pos["RL"], pos["RR"]
-        x_front = 0.5 * (fl[0] + fr[0])
-        x_rear = 0.5 * (rl[0] + rr[0])
-        u = min(1.0, max(0.0, (px - x_rear) / (x_front - x_rear)))
-        vf = min(1.0, max(0.0, (py - fr[1]) / (fl[1] - fr[1])))
-        vr = min(1.0, max(0.0, (py - rr[1]) / (rl[1] - rr[1])))
-        raw = (u * vf, u * (1.0 - vf), (1.0 - u) * vr, (1.0 - u) * (1.0 - vr))
-        f0, f1, f2, f3 = (min(FSR_MAX, max(0.0, load * r)) for r in raw)
-        return f0, f1, f2, f3
+        x_rear, x_span, fr_y, front_span, rr_y, rear_span = grid
+        u = _unit((px - x_rear) / x_span)
+        vf = _unit((py - fr_y) / front_span)
+        vr = _unit((py - rr_y) / rear_span)
+        return (
+            _fsr(load * (u * vf)),
+            _fsr(load * (u * (1.0 - vf))),
+            _fsr(load * ((1.0 - u) * vr)),
+            _fsr(load * ((1.0 - u) * (1.0 - vr))),
+        )
 
     def imu(self) -> tuple[float, float, float, float, float]:
         """``(roll, pitch, acc_x, acc_y, acc_z)``: torso angles (rad) and accelerometer (m/s²).

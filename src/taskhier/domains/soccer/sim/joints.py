@@ -29,6 +29,11 @@ from taskhier.domains.soccer.nao.joints import (
     FloatArray,
     joint_index,
 )
+from taskhier.domains.soccer.nao.kinematics import JointReadings, Stance, stance_of
+
+#: The limits as plain floats, by joint index: a mapping's targets are checked one by one,
+#: and numpy scalars would cost more than the comparison.
+_LIMITS: list[tuple[float, float]] = list(zip(LOW.tolist(), HIGH.tolist(), strict=True))
 
 
 class JointState:
@@ -39,7 +44,7 @@ class JointState:
     A joint that is never commanded keeps its last target.
     """
 
-    __slots__ = ("_buf", "angles", "clipped", "max_speed", "targets")
+    __slots__ = ("_buf", "_list", "_stance", "angles", "clipped", "max_speed", "targets")
 
     def __init__(
         self,
@@ -54,6 +59,8 @@ class JointState:
         self.targets: FloatArray = np.zeros(N_JOINTS, dtype=np.float64)
         self.clipped: Counter[str] = Counter()
         self._buf: FloatArray = np.zeros(N_JOINTS, dtype=np.float64)
+        self._list: list[float] | None = None
+        self._stance: Stance | None = None
         np.clip(self.angles, LOW, HIGH, out=self.angles)
         if initial is not None:
             self.set(initial)
@@ -69,6 +76,7 @@ class JointState:
         np.clip(values, LOW, HIGH, out=values)
         self.angles[:] = values
         self.targets[:] = values
+        self._list = self._stance = None
 
     def command(self, targets: Mapping[str, float] | npt.ArrayLike) -> None:
         """Set targets (a name → angle mapping, or 21 angles in :data:`JOINTS` order).
@@ -79,22 +87,22 @@ class JointState:
         """
         if isinstance(targets, Mapping):
             tgt = self.targets
-            low = LOW
-            high = HIGH
+            index = INDEX
+            limits = _LIMITS
+            isfinite = math.isfinite
             for name, value in targets.items():
-                i = INDEX.get(name)
+                i = index.get(name)
                 if i is None:
                     raise ValueError(f"unknown joint {name!r}")
                 v = float(value)
-                if not math.isfinite(v):
+                if not isfinite(v):
                     raise ValueError(f"joint {name!r}: target {value!r} is not finite")
-                lo = low[i]
-                hi = high[i]
+                lo, hi = limits[i]
                 if v < lo:
-                    v = float(lo)
+                    v = lo
                     self.clipped[name] += 1
                 elif v > hi:
-                    v = float(hi)
+                    v = hi
                     self.clipped[name] += 1
                 tgt[i] = v
             return
@@ -116,6 +124,28 @@ class JointState:
         np.subtract(self.targets, self.angles, out=buf)
         np.clip(buf, -m, m, out=buf)
         self.angles += buf
+        self._list = self._stance = None
+
+    def angle_list(self) -> list[float]:
+        """The measured angles as floats in :data:`JOINTS` order, made once per change (the
+        body and the sensor frame read the same list; do not change it)."""
+        values = self._list
+        if values is None:
+            values = self._list = self.angles.tolist()
+        return values
+
+    def stance(self) -> Stance:
+        """The legs' forward kinematics of the measured angles, worked out once per change
+        (see :func:`~taskhier.domains.soccer.nao.kinematics.stance_of`)."""
+        stance = self._stance
+        if stance is None:
+            stance = self._stance = stance_of(self.angle_list())
+        return stance
+
+    def readings(self) -> JointReadings:
+        """The measured angles as a sensor frame carries them: by name, with their leg
+        kinematics if the body already worked them out this tick."""
+        return JointReadings(self.angle_list(), self._stance)
 
     def angle(self, name: str) -> float:
         """The measured angle of joint ``name``."""
@@ -123,7 +153,7 @@ class JointState:
 
     def as_dict(self) -> dict[str, float]:
         """Measured angles by joint name."""
-        return dict(zip(JOINTS, self.angles.tolist(), strict=True))
+        return dict(zip(JOINTS, self.angle_list(), strict=True))
 
     @staticmethod
     def _as_array(pose: Mapping[str, float] | npt.ArrayLike, base: FloatArray) -> FloatArray:

@@ -373,8 +373,7 @@ class World:
         wx, wy = robot.walking_velocity
         robot.walking_velocity = (wx + WALKING_GAIN * (vx - wx), wy + WALKING_GAIN * (vy - wy))
         feet = {}
-        for leg in ("L", "R"):
-            fx, fy, _ = body.foot_pose(leg)
+        for leg, (fx, fy, _) in zip(("L", "R"), body.feet(), strict=True):
             old = feet_before.get(leg)
             vx, vy = ((fx - old[0]) / TICK, (fy - old[1]) / TICK) if old else (0.0, 0.0)
             feet[leg] = (fx, fy, vx, vy)
@@ -505,7 +504,7 @@ class World:
         now: float,
     ) -> SensorFrame:
         body = robot.body
-        angles = robot.joints.as_dict()
+        angles = robot.joints.readings()
         sightings: tuple[Sighting, ...] = ()
         camera: int | None = None
         if things is not None:
