@@ -311,3 +311,18 @@ def test_the_one_pass_estimate_equals_the_separate_properties() -> None:
         assert (est.x, est.y, est.theta) == pytest.approx((x, y, theta), abs=1e-9)
         assert est.spread == pytest.approx(loc.spread, abs=1e-9)
         assert est.block == loc.block()
+
+
+def test_a_lazy_estimate_is_the_estimate_of_when_it_was_taken() -> None:
+    localiser = Localiser(MAP, rng=3)
+    localiser.reset(KICKOFF, spread=0.3)
+    localiser.predict((0.02, 0.0, 0.01))
+    lazy = localiser.lazy_estimate()
+    then = localiser.estimate()
+    for _ in range(3):
+        localiser.predict((0.05, 0.01, 0.05))
+        localiser.update([post(KICKOFF, "yellow", "left"), post(KICKOFF, "yellow", "right")])
+    assert localiser.estimate() != then
+    assert lazy == then and tuple(lazy) == then
+    assert (lazy.x, lazy.y, lazy.theta, lazy.spread, lazy.block) == then
+    assert lazy.item() is lazy.item() and repr(lazy) == repr(then)

@@ -13,6 +13,7 @@ from taskhier.perception.frames import Frame, by_block, localise, track_ball
 from taskhier.perception.localiser import (
     FEATURE_NOISE,
     POST_NOISE,
+    LazyPoseEstimate,
     Localiser,
     LocaliserBlock,
     Observation,
@@ -30,6 +31,7 @@ __all__ = [
     "FieldMap",
     "FieldShape",
     "Frame",
+    "LazyPoseEstimate",
     "Localiser",
     "LocaliserBlock",
     "Observation",

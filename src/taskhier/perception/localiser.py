@@ -38,8 +38,8 @@ line intersections by shape, and the centre circle.
 from __future__ import annotations
 
 import math
-from collections.abc import Iterable
-from typing import Literal, NamedTuple, Protocol
+from collections.abc import Iterable, Iterator
+from typing import Any, Literal, NamedTuple, Protocol
 
 import numpy as np
 import numpy.typing as npt
@@ -50,6 +50,7 @@ from taskhier.perception.field_map import Bounds, FieldMap
 __all__ = [
     "FEATURE_NOISE",
     "POST_NOISE",
+    "LazyPoseEstimate",
     "Localiser",
     "LocaliserBlock",
     "Observation",
@@ -576,12 +577,7 @@ class Localiser:
         return np.stack([x, y, theta], axis=1)
 
     def _moved(self) -> tuple[FloatArray, FloatArray, FloatArray]:
-        dx, dy, dtheta, _, _ = self._pending
-        if not (dx or dy or dtheta):
-            return self._x, self._y, self._theta
-        c = np.cos(self._theta)
-        s = np.sin(self._theta)
-        return self._x + c * dx - s * dy, self._y + s * dx + c * dy, _wrap(self._theta + dtheta)
+        return _moved(self._x, self._y, self._theta, self._pending)
 
     @property
     def mirror_probability(self) -> FloatArray:
@@ -593,8 +589,20 @@ class Localiser:
     def _summary(self) -> tuple[float, float, float, float, float]:
         """Mean x, y, heading, position spread and heading spread of the belief: every
         particle and its mirror image, weighted by how likely each is."""
-        x, y, theta = self._moved()
-        w = self._w
+        return self._summary_of(self._x, self._y, self._theta, self._w, self._mirror, self._pending)
+
+    def _summary_of(
+        self,
+        x: FloatArray,
+        y: FloatArray,
+        theta: FloatArray,
+        w: FloatArray,
+        mirror: FloatArray,
+        pending: tuple[float, float, float, float, float],
+    ) -> tuple[float, float, float, float, float]:
+        """:meth:`_summary` of a belief given by its arrays (the filter's now, or as an
+        estimate took them)."""
+        x, y, theta = _moved(x, y, theta, pending)
         sin, cos = np.sin(theta), np.cos(theta)
         if self._centre is None:
             mx, my = float(w @ x), float(w @ y)
@@ -602,7 +610,7 @@ class Localiser:
             var = float(w @ ((x - mx) ** 2 + (y - my) ** 2))
         else:
             cx, cy = self._centre
-            there = w * self._mirror
+            there = w * mirror
             here = w - there
             mx = float(here @ x) + float(there @ (2 * cx - x))
             my = float(here @ y) + float(there @ (2 * cy - y))
@@ -643,17 +651,36 @@ class Localiser:
     def estimate(self) -> PoseEstimate:
         """A snapshot of the pose, its spread and :meth:`block`, in one pass over the
         particles (the same values as :attr:`pose`, :attr:`spread` and :meth:`block`)."""
-        x, y, theta, spread, heading_spread = self._summary()
+        return self._estimate_of(
+            self._x, self._y, self._theta, self._w, self._mirror, self._pending, self._quality
+        )
+
+    def lazy_estimate(self) -> LazyPoseEstimate:
+        """:meth:`estimate` of the belief as it is now, worked out only if and when it is
+        read: a module whose readers look at the pose only some ticks returns this."""
+        return LazyPoseEstimate(self)
+
+    def _estimate_of(
+        self,
+        x: FloatArray,
+        y: FloatArray,
+        theta: FloatArray,
+        w: FloatArray,
+        mirror: FloatArray,
+        pending: tuple[float, float, float, float, float],
+        quality: float,
+    ) -> PoseEstimate:
+        x_, y_, theta_, spread, heading_spread = self._summary_of(x, y, theta, w, mirror, pending)
         block: LocaliserBlock = "uncertain"
         if spread > self.lost_spread:
             block = "lost"
         elif (
             spread < self.confident_spread
             and heading_spread < self.confident_heading
-            and self._quality >= self.reset_quality
+            and quality >= self.reset_quality
         ):
             block = "localised"
-        return PoseEstimate(x, y, theta, spread, block)
+        return PoseEstimate(x_, y_, theta_, spread, block)
 
     def __repr__(self) -> str:
         x, y, theta, spread, _ = self._summary()
@@ -661,6 +688,94 @@ class Localiser:
             f"<Localiser at ({x:.2f}, {y:.2f}, {theta:.2f}) spread {spread:.2f} m, "
             f"{self.n} particles>"
         )
+
+
+class LazyPoseEstimate:
+    """A :class:`PoseEstimate` of a localiser's belief at the moment this was made, worked
+    out on first read and kept. It holds the belief's arrays, which the filter replaces but
+    never changes in place, so a late read gives what :meth:`Localiser.estimate` would have
+    given then. It reads like the estimate (fields, indexing, equality, ``repr``), and
+    ``item()`` is the estimate itself (a trace records that)."""
+
+    __slots__ = ("_source", "_value")
+
+    def __init__(self, localiser: Localiser) -> None:
+        self._source: tuple[Any, ...] | None = (
+            localiser,
+            localiser._x,
+            localiser._y,
+            localiser._theta,
+            localiser._w,
+            localiser._mirror,
+            localiser._pending,
+            localiser._quality,
+        )
+        self._value: PoseEstimate | None = None
+
+    def item(self) -> PoseEstimate:
+        """The estimate (worked out now if it was not yet)."""
+        value = self._value
+        if value is None:
+            assert self._source is not None
+            localiser, *belief = self._source
+            value = self._value = localiser._estimate_of(*belief)
+            self._source = None
+        return value
+
+    @property
+    def x(self) -> float:
+        return self.item().x
+
+    @property
+    def y(self) -> float:
+        return self.item().y
+
+    @property
+    def theta(self) -> float:
+        return self.item().theta
+
+    @property
+    def spread(self) -> float:
+        return self.item().spread
+
+    @property
+    def block(self) -> LocaliserBlock:
+        return self.item().block
+
+    def __iter__(self) -> Iterator[Any]:
+        return iter(self.item())
+
+    def __len__(self) -> int:
+        return len(PoseEstimate._fields)
+
+    def __getitem__(self, index: int) -> Any:
+        return self.item()[index]
+
+    def __eq__(self, other: object) -> bool:
+        if isinstance(other, LazyPoseEstimate):
+            other = other.item()
+        return self.item() == other
+
+    def __hash__(self) -> int:
+        return hash(self.item())
+
+    def __repr__(self) -> str:
+        return repr(self.item())
+
+
+def _moved(
+    x: FloatArray,
+    y: FloatArray,
+    theta: FloatArray,
+    pending: tuple[float, float, float, float, float],
+) -> tuple[FloatArray, FloatArray, FloatArray]:
+    """The particles moved by the pending motion, noise-free."""
+    dx, dy, dtheta, _, _ = pending
+    if not (dx or dy or dtheta):
+        return x, y, theta
+    c = np.cos(theta)
+    s = np.sin(theta)
+    return x + c * dx - s * dy, y + s * dx + c * dy, _wrap(theta + dtheta)
 
 
 def _wrap(angle: FloatArray) -> FloatArray:

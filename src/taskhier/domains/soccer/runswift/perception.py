@@ -31,7 +31,13 @@ from taskhier.domains.soccer.runswift.gait import gait
 from taskhier.domains.soccer.sim.field import DEFAULT_FIELD
 from taskhier.domains.soccer.sim.interface import TICK
 from taskhier.domains.soccer.sim.vision import Sighting
-from taskhier.perception import BallEstimate, BallTracker, Localiser, PoseEstimate, field_map
+from taskhier.perception import (
+    BallEstimate,
+    BallTracker,
+    LazyPoseEstimate,
+    Localiser,
+    field_map,
+)
 
 #: The ball counts as "kickable" within this distance of the pelvis (m), "near" within NEAR.
 KICKABLE: Final = 0.3
@@ -276,8 +282,9 @@ class _LocaliserMemory:
 
 def localiser(game: Module, motion: Module, seed: int = 0) -> Module:
     """The particle filter over the robot's field pose (posts, lines, corners, the circle and
-    odometry). Its block is the whole :class:`PoseEstimate` (lost / uncertain / localised).
-    Each robot's particles draw from ``seed`` and its player number."""
+    odometry). Its block is the whole :class:`PoseEstimate` (lost / uncertain / localised),
+    worked out when first read (the behaviours read it every third tick, the filter runs
+    every tick). Each robot's particles draw from ``seed`` and its player number."""
 
     def observe(
         m: _LocaliserMemory,
@@ -285,7 +292,7 @@ def localiser(game: Module, motion: Module, seed: int = 0) -> Module:
         moved: tuple[float, float, float],
         sightings: Sequence[Sighting],
         player: int,
-    ) -> PoseEstimate:
+    ) -> LazyPoseEstimate:
         belief = m.filter
         if belief is None:
             belief = m.filter = Localiser(field_map(DEFAULT_FIELD), rng=m.seed * 10 + player)
@@ -294,7 +301,7 @@ def localiser(game: Module, motion: Module, seed: int = 0) -> Module:
         belief.predict(moved, 1.0)
         if sightings:
             belief.update(sightings)
-        return belief.estimate()
+        return belief.lazy_estimate()
 
     return Module(
         "Localiser",
