@@ -238,7 +238,8 @@ def test_untraced_functions_do_not_trace_and_traced_ones_do() -> None:
     plain = Engine(build_house(), compiled=True)
     traced = Engine(build_house(), trace=True, compiled=True)
     assert "trace" not in generated_source(plain.instance("House/X").run)
-    assert "trace[slot]" in generated_source(traced.instance("House/X").run)
+    assert "trace.append((inst" in generated_source(traced.instance("House/X").run)
+    assert "trace[slot] = " in generated_source(traced.instance("House").run)
 
 
 def test_a_concurrent_action_of_primitives_stays_running_like_a_primitive() -> None:

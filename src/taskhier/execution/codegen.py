@@ -343,11 +343,14 @@ def compile_run(inst: Instance, engine: Engine, facts: Facts, checked: bool) -> 
     _sense_lines(src, env, inst, may_exit, needs_state)
     if traced:
         src.add("trace = engine.raw")
-        src.add("slot = len(trace)")
-        src.add("trace.append(None)")
+        if not instant:  # children append their records after this one's place
+            src.add("slot = len(trace)")
+            src.add("trace.append(None)")
         src.add("status = STARTED if inst.fresh else ACTIVE")
         src.add("inst.fresh = False")
     record = "trace[slot] = (inst, inst.state, inst.block, {}, {})"
+    if instant:  # nothing below it is traced: its record goes straight to the end
+        record = "trace.append((inst, inst.state, inst.block, {}, {}))"
     src.add("plan = inst.running")
     free = _free_test(inst, engine)
     if may_exit:
