@@ -1,19 +1,38 @@
-"""`taskhier --help` and `--version` start quickly, and every command's help explains."""
+"""`taskhier --help` and `--version` start quickly (the package and the CLI import their parts
+only when used), and every command's help explains."""
 
 import argparse
+import statistics
 import subprocess
 import sys
+import time
 
 import pytest
 
+from taskhier import __version__
 from taskhier.cli import build_parser
 from tests.cli.helpers import taskhier
 
-HEAVY = ("matplotlib", "sklearn", "zmq", "taskhier.domains.soccer.sim.world", "rich.progress")
+HEAVY = (
+    "numpy",
+    "gymnasium",
+    "matplotlib",
+    "sklearn",
+    "zmq",
+    "ray",
+    "taskhier.domains",
+    "taskhier.learning",
+    "rich.progress",
+)
+#: A bound on `taskhier --version` that importing numpy and Gymnasium alone nearly spends.
+STARTUP_SECONDS = 0.5
 COMMANDS = ("fourroom", "graph", "show", "learn", "solve", "soccer", "tree")
 
 
-@pytest.mark.parametrize("argv", [["--help"], ["--version"], ["soccer", "--help"]])
+@pytest.mark.parametrize(
+    "argv",
+    [["--help"], ["--version"], ["soccer", "--help"], ["learn", "--help"], ["solve", "--help"]],
+)
 def test_help_and_version_import_no_heavy_library(argv: list[str]) -> None:
     probe = (
         "import sys\n"
@@ -24,6 +43,30 @@ def test_help_and_version_import_no_heavy_library(argv: list[str]) -> None:
     done = subprocess.run([sys.executable, "-c", probe], capture_output=True, text=True)
     assert done.returncode == 0, done.stderr
     assert done.stdout.splitlines()[-1] == "[]"
+
+
+def test_importing_the_package_loads_none_of_its_parts_until_used() -> None:
+    probe = (
+        "import sys, taskhier\n"
+        f"print([m for m in {HEAVY!r} if m in sys.modules])\n"
+        "missing = [n for n in taskhier.__all__ if getattr(taskhier, n, None) is None]\n"
+        "print(missing, 'numpy' in sys.modules, sorted(dir(taskhier)) == dir(taskhier))\n"
+    )
+    done = subprocess.run([sys.executable, "-c", probe], capture_output=True, text=True)
+    assert done.returncode == 0, done.stderr
+    assert done.stdout.splitlines() == ["[]", "[] True True"]
+
+
+def test_version_starts_in_well_under_a_second() -> None:
+    def once() -> float:
+        started = time.perf_counter()
+        done = subprocess.run(
+            [sys.executable, "-m", "taskhier", "--version"], capture_output=True, text=True
+        )
+        assert done.stdout == f"taskhier {__version__}\n", done.stderr
+        return time.perf_counter() - started
+
+    assert statistics.median(once() for _ in range(3)) < STARTUP_SECONDS
 
 
 @pytest.mark.parametrize("command", COMMANDS)

@@ -14,12 +14,22 @@ from collections.abc import Sequence
 
 from taskhier import __version__
 from taskhier.cli import fourroom, graph, learn, show, soccer, solve, tree
-from taskhier.learning.checkpoint import CheckpointError
+from taskhier.parallel import JobError, ParallelError
 
 #: Exit status after Ctrl-C (128 + SIGINT), as shells report it.
 INTERRUPTED = 130
 #: Exit status of a command refused for bad input.
 USAGE = 2
+#: Exit status when the work itself failed (in a worker, with its traceback shown).
+FAILED = 1
+
+
+def _refusals() -> tuple[type[Exception], ...]:
+    """The errors that mean bad input: a checkpoint error can only have been raised once
+    its module is loaded, so it is looked up, never imported (which would load numpy)."""
+    checkpoint = sys.modules.get("taskhier.learning.checkpoint")
+    loaded = (checkpoint.CheckpointError,) if checkpoint is not None else ()
+    return (ValueError, ParallelError, *loaded)
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -47,7 +57,10 @@ def main(argv: Sequence[str] | None = None) -> int:
         where = f"{error.filename}: " if error.filename else ""
         print(f"taskhier {args.command}: error: {where}{what.lower()}", file=sys.stderr)
         return USAGE
-    except (ValueError, CheckpointError) as error:
+    except JobError as error:
+        print(f"taskhier {args.command}: error: {error}", file=sys.stderr)
+        return FAILED
+    except _refusals() as error:
         print(f"taskhier {args.command}: error: {error}", file=sys.stderr)
         return USAGE
     except KeyboardInterrupt:

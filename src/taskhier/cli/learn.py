@@ -10,6 +10,7 @@ import sys
 from pathlib import Path
 from typing import Any
 
+from taskhier.cli.domains import VARIANTS
 from taskhier.cli.options import (
     CHECKPOINTS,
     PICTURES,
@@ -20,7 +21,6 @@ from taskhier.cli.options import (
     refuse,
     seed,
 )
-from taskhier.domains.learning_domains import DOMAINS
 
 METHODS = ("maxq", "smdp", "flat")
 #: The defaults of the options that apply to one method or exploration only.
@@ -37,13 +37,13 @@ def add(commands: Any) -> None:
         "deterministic), and print a summary against the exact optimum (and, for the "
         "four-room house, the best its hierarchy can do).",
     )
-    learn.add_argument("domain", choices=sorted(DOMAINS), help="which domain")
+    learn.add_argument("domain", choices=sorted(VARIANTS), help="which domain")
     learn.add_argument(
         "--variant",
         help="domain variant (taxi: "
-        + ", ".join(DOMAINS["taxi"].variants)
+        + ", ".join(VARIANTS["taxi"])
         + "; fourroom: "
-        + ", ".join(DOMAINS["fourroom"].variants)
+        + ", ".join(VARIANTS["fourroom"])
         + "; default: the first)",
     )
     learn.add_argument(
@@ -164,6 +164,8 @@ def run(args: argparse.Namespace) -> int:
     """Train every seed (resuming a checkpoint if asked), then print the summary."""
     _check(args)
     check_output(args.plot, "--plot", PICTURES)
+    from taskhier.domains.learning_domains import DOMAINS
+
     domain = DOMAINS[args.domain]
     variant = args.variant or domain.variants[0]
     domain.check(args.domain, variant)

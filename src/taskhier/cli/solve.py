@@ -6,7 +6,7 @@ import argparse
 import json
 from typing import Any
 
-from taskhier.domains.learning_domains import DOMAINS
+from taskhier.cli.domains import VARIANTS
 
 
 def add(commands: Any) -> None:
@@ -17,7 +17,7 @@ def add(commands: Any) -> None:
         description="Solve a domain exactly (value iteration, undiscounted) and print the "
         "optimal mean return over its start states.",
     )
-    solve.add_argument("domain", choices=sorted(DOMAINS), help="which domain")
+    solve.add_argument("domain", choices=sorted(VARIANTS), help="which domain")
     solve.add_argument(
         "--variant",
         action="append",
@@ -32,6 +32,8 @@ def run(args: argparse.Namespace) -> int:
     """Solve each variant asked for and print the optima."""
     from rich.console import Console
     from rich.table import Table
+
+    from taskhier.domains.learning_domains import DOMAINS
 
     domain = DOMAINS[args.domain]
     names = args.variant or list(domain.variants)
