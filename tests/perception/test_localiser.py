@@ -326,3 +326,13 @@ def test_a_lazy_estimate_is_the_estimate_of_when_it_was_taken() -> None:
     assert lazy == then and tuple(lazy) == then
     assert (lazy.x, lazy.y, lazy.theta, lazy.spread, lazy.block) == then
     assert lazy.item() is lazy.item() and repr(lazy) == repr(then)
+
+
+def test_a_belief_left_alone_gives_the_same_summary_again() -> None:
+    localiser = Localiser(MAP, rng=4)
+    localiser.reset(KICKOFF, spread=0.3)
+    first = localiser.estimate()
+    assert localiser.estimate() == first
+    localiser.predict((0.03, 0.0, 0.0))
+    moved = localiser.estimate()
+    assert moved != first and moved.x > first.x

@@ -200,6 +200,7 @@ class Localiser:
         self._centre = field.symmetry_centre
         self._index_landmarks(field)
         self._lines = field.distance_map if field.lines or field.circle_radius else None
+        self._summary_memo: tuple[Any, ...] | None = None
         self.reset()
 
     def _index_landmarks(self, field: FieldMap) -> None:
@@ -601,7 +602,21 @@ class Localiser:
         pending: tuple[float, float, float, float, float],
     ) -> tuple[float, float, float, float, float]:
         """:meth:`_summary` of a belief given by its arrays (the filter's now, or as an
-        estimate took them)."""
+        estimate took them); the last one is remembered, since a robot standing still asks
+        for the same belief tick after tick."""
+        memo = self._summary_memo
+        if (
+            memo is not None
+            and memo[0] is x
+            and memo[1] is y
+            and memo[2] is theta
+            and memo[3] is w
+            and memo[4] is mirror
+            and memo[5] == pending
+        ):
+            result: tuple[float, float, float, float, float] = memo[6]
+            return result
+        key = (x, y, theta, w, mirror, pending)
         x, y, theta = _moved(x, y, theta, pending)
         sin, cos = np.sin(theta), np.cos(theta)
         if self._centre is None:
@@ -619,7 +634,9 @@ class Localiser:
             var = float(here @ ((x - mx) ** 2 + (y - my) ** 2))
             var += float(there @ ((2 * cx - x - mx) ** 2 + (2 * cy - y - my) ** 2))
         heading_spread = math.sqrt(-2.0 * math.log(min(1.0, max(math.hypot(s, c), 1e-300))))
-        return mx, my, math.atan2(s, c), math.sqrt(max(0.0, var)), heading_spread
+        result = mx, my, math.atan2(s, c), math.sqrt(max(0.0, var)), heading_spread
+        self._summary_memo = (*key, result)
+        return result
 
     @property
     def pose(self) -> tuple[float, float, float]:
