@@ -196,3 +196,26 @@ def test_the_filters_of_two_robots_with_one_seed_differ_by_player() -> None:
             robot.tick(sightings=sightings)
     assert a.state("Localiser") == same.state("Localiser")
     assert a.state("Localiser") != b.state("Localiser")
+
+
+def test_between_packets_the_game_is_what_the_last_packet_said_without_a_placement() -> None:
+    robot = Robot(player=2)
+    robot.tick(game_packets=(packet(GameState.READY),))
+    first = robot.state("GameInfo")
+    assert first.placed is not None
+    robot.tick()
+    robot.tick()
+    quiet = robot.state("GameInfo")
+    assert quiet == first._replace(placed=None)
+    robot.tick(game_packets=(packet(GameState.SET),))
+    assert robot.state("GameInfo").state is GameState.SET
+
+
+def test_the_pose_read_late_is_the_pose_of_its_tick() -> None:
+    robot = Robot(player=2)
+    robot.tick()
+    early = robot.state("Localiser")
+    belief = robot.engine.instance("Robot/Localiser").memory.filter
+    then = belief.estimate()
+    robot.tick(sightings=(Sighting("post", "yellow", 3.0, 0.3, "left"),))
+    assert early == then

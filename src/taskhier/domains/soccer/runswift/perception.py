@@ -20,7 +20,7 @@ from typing import Final, NamedTuple
 
 from taskhier.core.module import Module
 from taskhier.domains.soccer.comms import TeammateBoard
-from taskhier.domains.soccer.gamecontroller.protocol import GameState
+from taskhier.domains.soccer.gamecontroller.protocol import GameControlData, GameState
 from taskhier.domains.soccer.gamecontroller.receiver import GameStateReceiver
 from taskhier.domains.soccer.nao import Ends, FallDetector
 from taskhier.domains.soccer.nao.kinematics import foot_position
@@ -126,6 +126,10 @@ class _GameMemory:
     ends: Ends = field(default_factory=Ends)
     was_penalised: bool = False
     started: bool = False
+    #: The packet the last GameInfo was made from, and that GameInfo without a placement:
+    #: what every tick until the next packet gives (packets come at 2 Hz).
+    heard: GameControlData | None = None
+    steady: GameInfo | None = None
 
     def __post_init__(self) -> None:
         self.receiver = GameStateReceiver(self.team_number)
@@ -164,6 +168,8 @@ def game_info(team_number: int, attack_guess: float = 1.0) -> Module:
         receiver = m.receiver
         for packet in packets:
             receiver.feed(packet, now)
+        if m.steady is not None and receiver.latest is m.heard:
+            return m.steady
         placed: Placement | None = None
         if not m.started:
             m.started = True
@@ -180,7 +186,10 @@ def game_info(team_number: int, attack_guess: float = 1.0) -> Module:
             placed = Placement((kickoff[0], TOUCH_LINE_Y, RETURN_HEADING), 0.1)
         m.was_penalised = penalised
         state = receiver.state or GameState.INITIAL
-        return GameInfo(state, penalised, m.attack, kickoff, placed)
+        info = GameInfo(state, penalised, m.attack, kickoff, placed)
+        m.heard = receiver.latest
+        m.steady = info if placed is None else info._replace(placed=None)
+        return info
 
     return Module(
         "GameInfo",
