@@ -139,6 +139,22 @@ class JointReadings(dict[str, float]):
 # --- inverse kinematics -------------------------------------------------------------------
 
 
+_SHORTEST: Final = abs(THIGH - TIBIA) + 1e-9
+_LONGEST: Final = _REACH - 1e-9
+
+
+def _clamp(v: float, lo: float, hi: float) -> float:
+    """``min(max(v, lo), hi)`` without the calls (the same result, NaN included)."""
+    v = lo if lo > v else v
+    return hi if hi < v else v
+
+
+def _cosine(v: float) -> float:
+    """``min(1.0, max(-1.0, v))`` without the calls (the same result, NaN included)."""
+    v = v if v > -1.0 else -1.0
+    return v if v < 1.0 else 1.0
+
+
 def planar_ik(forward: float, extent: float) -> tuple[float, float, float]:
     """``(hip_pitch, knee_pitch, ankle_pitch)`` putting the ankle ``forward`` of and ``extent``
     below the hip in the leg's plane, with the sole parallel to the torso.
@@ -146,11 +162,11 @@ def planar_ik(forward: float, extent: float) -> tuple[float, float, float]:
     Out-of-reach targets are moved onto the reachable ring along the hip–ankle line.
     """
     d = math.hypot(forward, extent)
-    d = min(max(d, abs(THIGH - TIBIA) + 1e-9), _REACH - 1e-9)
+    d = _clamp(d, _SHORTEST, _LONGEST)
     cos_knee = (d * d - THIGH * THIGH - TIBIA * TIBIA) / (2.0 * THIGH * TIBIA)
-    knee = math.acos(min(1.0, max(-1.0, cos_knee)))
+    knee = math.acos(_cosine(cos_knee))
     cos_beta = (THIGH * THIGH + d * d - TIBIA * TIBIA) / (2.0 * THIGH * d)
-    beta = math.acos(min(1.0, max(-1.0, cos_beta)))
+    beta = math.acos(_cosine(cos_beta))
     hip = math.atan2(-forward, extent) - beta
     return hip, knee, -(hip + knee)
 
