@@ -353,25 +353,35 @@ class Vision:
     ) -> None:
         noise = self.noise
         sigma = noise.distance_base + noise.distance_per_metre * distance
-        self._measure(seen, Sighting(kind, ident, distance, bearing, side), sigma, noise.bearing)
+        self._measure(seen, kind, ident, distance, bearing, side, sigma, noise.bearing)
 
     def _measure_feature(
         self, seen: list[Sighting], kind: str, ident: str, distance: float, bearing: float
     ) -> None:
         noise = self.noise
         sigma = noise.line_base + noise.line_per_metre * distance
-        self._measure(seen, Sighting(kind, ident, distance, bearing), sigma, noise.line_bearing)
+        self._measure(seen, kind, ident, distance, bearing, None, sigma, noise.line_bearing)
 
-    def _measure(self, seen: list[Sighting], truth: Sighting, sigma: float, spread: float) -> None:
-        """Report ``truth`` with distance noise ``sigma`` and bearing noise ``spread``, unless
-        it is missed (more often the farther it is)."""
+    def _measure(
+        self,
+        seen: list[Sighting],
+        kind: str,
+        ident: str,
+        distance: float,
+        bearing: float,
+        side: str | None,
+        sigma: float,
+        spread: float,
+    ) -> None:
+        """Report the thing at ``distance`` and ``bearing`` with distance noise ``sigma`` and
+        bearing noise ``spread``, unless it is missed (more often the farther it is)."""
         noise = self.noise
         rng = self.rng
-        if rng.random() < noise.miss + noise.miss_per_metre * truth.distance:
+        if rng.random() < noise.miss + noise.miss_per_metre * distance:
             return
-        measured = max(0.0, truth.distance + float(rng.normal(0.0, sigma)))
-        bearing = _wrap(truth.bearing + float(rng.normal(0.0, spread)))
-        seen.append(Sighting(truth.kind, truth.ident, measured, bearing, truth.side))
+        measured = max(0.0, distance + float(rng.normal(0.0, sigma)))
+        bearing = _wrap(bearing + float(rng.normal(0.0, spread)))
+        seen.append(Sighting(kind, ident, measured, bearing, side))
 
     def _lines(
         self,
