@@ -1,7 +1,12 @@
 """`taskhier learn` as a subprocess: nothing lost, nothing ignored, summaries that agree."""
 
+import importlib.util
 import json
+import os
+import re
 from pathlib import Path
+
+import pytest
 
 from taskhier.learning.experiment import RunConfig, load_progress
 from tests.cli.helpers import INTERRUPTED, interrupt, refused, taskhier
@@ -88,3 +93,76 @@ def test_a_fourroom_summary_reports_the_hierarchy_best_beside_the_flat_optimum()
     assert "steps_to_within_0.1_of_hierarchy" in data
     table = taskhier("learn", "fourroom", "--variant", "sequential", *QUICK).stdout
     assert "hierarchy optimum" in table and "-9" in table
+
+
+#: Seconds a few seeds may take on a shared, busy machine (they take one or two when idle).
+SLOW = 600
+#: Flat Q on the two-agent domain: cheap, and its curves differ from seed to seed.
+VARIED = ["twoagent", "--method", "flat", "--steps", "400", "--eval-every", "100", "--seeds", "3"]
+
+
+def _timeless(summary: str) -> dict[str, object]:
+    """A --json summary without its one timing, the training speed."""
+    data: dict[str, object] = json.loads(summary)
+    del data["steps_per_second"]
+    return data
+
+
+def _need_ray() -> None:
+    if importlib.util.find_spec("ray") is None and not os.environ.get("CI"):
+        pytest.skip("Ray is not installed here (pip install 'taskhier[ray]')")
+
+
+@pytest.fixture(scope="module")
+def serial_summary() -> dict[str, object]:
+    done = taskhier("learn", *VARIED, "--json", timeout=SLOW)
+    assert done.returncode == 0, done.stderr
+    return _timeless(done.stdout)
+
+
+@pytest.mark.parametrize("where", [["--workers", "2"], ["--ray", "local", "--workers", "2"]])
+def test_seeds_in_parallel_give_the_serial_summary(
+    where: list[str], serial_summary: dict[str, object]
+) -> None:
+    if "--ray" in where:
+        _need_ray()
+    done = taskhier("learn", *VARIED, *where, "--json", timeout=SLOW)
+    assert done.returncode == 0, done.stderr
+    assert _timeless(done.stdout) == serial_summary
+    curves = serial_summary["curves"]
+    assert isinstance(curves, dict) and len({json.dumps(c) for c in curves.values()}) == 3
+
+
+def test_the_parallel_bar_counts_seeds_done() -> None:
+    done = taskhier("learn", *VARIED, "--workers", "2", timeout=SLOW)
+    assert done.returncode == 0, done.stderr
+    assert "flat on twoagent-default: seeds" in done.stderr and "3/3" in done.stderr
+    assert "final return" in done.stdout
+
+
+def test_ctrl_c_in_parallel_keeps_the_finished_seeds_and_resume_ends_as_serial(
+    tmp_path: Path,
+) -> None:
+    saved = tmp_path / "run.json"
+    args = ["learn", "twoagent", "--method", "flat", "--steps", "60000", "--eval-every", "30000"]
+    args += ["--seeds", "3", "--checkpoint", str(saved)]
+    done, children = interrupt(*args, "--workers", "2", when=lambda _: saved.exists(), timeout=SLOW)
+    assert done.returncode == INTERRUPTED
+    assert children, "the seeds were not trained in worker processes"
+    said = re.search(r"interrupted with (\d) of 3 seeds finished, saved to (\S+)", done.stderr)
+    assert said is not None, done.stderr
+    assert said[2] == str(saved)
+    config = RunConfig(
+        domain="twoagent", variant="default", method="flat", steps=60_000, eval_every=30_000
+    )
+    kept = load_progress(saved, config, [0, 1, 2])
+    assert len(kept.finished) == int(said[1]) in (1, 2)
+    resumed = taskhier(*args, "--resume", "--workers", "2", "--json", timeout=SLOW)
+    assert resumed.returncode == 0, resumed.stderr
+    serial = taskhier(*args[:-2], "--json", timeout=SLOW)
+    assert _timeless(resumed.stdout) == _timeless(serial.stdout)
+
+
+def test_a_bad_ray_address_is_refused_naming_it() -> None:
+    refused("learn", "twoagent", "--ray", "head-node", says="Ray address 'head-node':")
+    refused("learn", "twoagent", "--workers", "0", says="argument --workers: expected an integer")

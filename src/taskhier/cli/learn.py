@@ -7,8 +7,10 @@ from __future__ import annotations
 import argparse
 import json
 import sys
+from collections.abc import Callable
+from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 from taskhier.cli.domains import VARIANTS
 from taskhier.cli.options import (
@@ -21,6 +23,10 @@ from taskhier.cli.options import (
     refuse,
     seed,
 )
+
+if TYPE_CHECKING:
+    from taskhier.learning.experiment import RunConfig, RunResult, SavedRun
+    from taskhier.learning.problem import Problem
 
 METHODS = ("maxq", "smdp", "flat")
 #: The defaults of the options that apply to one method or exploration only.
@@ -70,6 +76,21 @@ def add(commands: Any) -> None:
         "--seeds", type=positive, default=1, metavar="K", help="number of seeds (default: 1)"
     )
     learn.add_argument("--seed", type=seed, default=0, help="first seed, ≥ 0 (default: 0)")
+    learn.add_argument(
+        "--workers",
+        type=positive,
+        metavar="N",
+        help="train N seeds at once in local processes (default: 1, one after another); with "
+        "--ray, the most seeds in flight (default: as many as the cluster takes). Results are "
+        "those of a serial run; checkpoints are then saved as each seed finishes",
+    )
+    learn.add_argument(
+        "--ray",
+        metavar="ADDRESS",
+        help="train the seeds as tasks on a Ray cluster: local (start one here for this run), "
+        "auto (the one `ray start` runs here), HOST:PORT of a head, or ray://HOST:PORT "
+        "(Ray Client); needs pip install 'taskhier[ray]'",
+    )
     learn.add_argument(
         "--eval-every",
         type=positive,
@@ -172,19 +193,9 @@ def run(args: argparse.Namespace) -> int:
     make_problem = domain.require_learnable(args.domain)
 
     from rich.console import Console
-    from rich.progress import MofNCompleteColumn
     from rich.table import Table
 
-    from taskhier.cli.progress import Bar
-    from taskhier.learning.experiment import (
-        RunConfig,
-        RunResult,
-        SavedRun,
-        Summary,
-        load_progress,
-        save_progress,
-        train,
-    )
+    from taskhier.learning.experiment import RunConfig, SavedRun, Summary, load_progress
 
     config = RunConfig(
         domain=args.domain,
@@ -204,46 +215,12 @@ def run(args: argparse.Namespace) -> int:
     seeds = list(range(args.seed, args.seed + args.seeds))
     saved = load_progress(args.checkpoint, config, seeds) if args.resume else SavedRun([], None)
     finished: list[RunResult] = list(saved.finished)
-    done = {r.seed: config.steps for r in finished}
-    with Bar(
-        f"{args.method} on {args.domain}-{variant}",
-        config.steps * len(seeds),
-        hidden=args.json,
-        columns=(MofNCompleteColumn(),),
-    ) as bar:
-        bar.set(sum(done.values()))
-        for run_seed in seeds:
-            if run_seed in done:
-                continue
-            current = saved.current
-            resume = current if current is not None and current["seed"] == run_seed else None
-            done[run_seed] = int(resume["learner"]["steps"]) if resume is not None else 0
-
-            def advance(steps: int, run_seed: int = run_seed) -> None:
-                done[run_seed] = min(config.steps, done[run_seed] + steps)
-                bar.set(sum(done.values()))
-
-            def save_now(result: RunResult, state: dict[str, Any]) -> None:
-                if args.checkpoint is not None:
-                    save_progress(args.checkpoint, config, finished, result, state, seeds=seeds)
-
-            try:
-                result = train(
-                    config,
-                    make_problem(variant, config.abstraction),
-                    run_seed,
-                    resume=resume,
-                    on_progress=advance,
-                    on_checkpoint=save_now,
-                )
-            except KeyboardInterrupt:
-                where = f"; progress saved to {args.checkpoint}" if args.checkpoint else ""
-                print(f"taskhier learn: interrupted during seed {run_seed}{where}", file=sys.stderr)
-                return 130
-            finished.append(result)
-            if args.checkpoint is not None:
-                save_progress(args.checkpoint, config, finished, None, None, seeds=seeds)
-        bar.finish()
+    if (args.workers or 1) > 1 or args.ray is not None:
+        completed = _train_parallel(args, config, seeds, saved, finished)
+    else:
+        completed = _train_serial(args, config, seeds, saved, finished, make_problem)
+    if not completed:
+        return 130
     summary = Summary(config, finished, domain.optimum(variant), _hierarchy_best(args, variant))
     data = summary.to_json()
     if args.plot is not None:
@@ -277,6 +254,150 @@ def run(args: argparse.Namespace) -> int:
     table.add_row("seeds", str(len(finished)))
     Console().print(table)
     return 0
+
+
+def _train_serial(
+    args: argparse.Namespace,
+    config: RunConfig,
+    seeds: list[int],
+    saved: SavedRun,
+    finished: list[RunResult],
+    make_problem: Callable[[str, bool], Problem],
+) -> bool:
+    """Train the seeds not yet `finished` one after another, adding them to it, with a bar of
+    steps and a checkpoint after every evaluation; False when interrupted (said, and saved)."""
+    from rich.progress import MofNCompleteColumn
+
+    from taskhier.cli.progress import Bar
+    from taskhier.learning.experiment import save_progress, train
+
+    done = {r.seed: config.steps for r in finished}
+    with Bar(
+        f"{args.method} on {args.domain}-{config.variant}",
+        config.steps * len(seeds),
+        hidden=args.json,
+        columns=(MofNCompleteColumn(),),
+    ) as bar:
+        bar.set(sum(done.values()))
+        for run_seed in seeds:
+            if run_seed in done:
+                continue
+            current = saved.current
+            resume = current if current is not None and current["seed"] == run_seed else None
+            done[run_seed] = int(resume["learner"]["steps"]) if resume is not None else 0
+
+            def advance(steps: int, run_seed: int = run_seed) -> None:
+                done[run_seed] = min(config.steps, done[run_seed] + steps)
+                bar.set(sum(done.values()))
+
+            def save_now(result: RunResult, state: dict[str, Any]) -> None:
+                if args.checkpoint is not None:
+                    save_progress(args.checkpoint, config, finished, result, state, seeds=seeds)
+
+            try:
+                result = train(
+                    config,
+                    make_problem(config.variant, config.abstraction),
+                    run_seed,
+                    resume=resume,
+                    on_progress=advance,
+                    on_checkpoint=save_now,
+                )
+            except KeyboardInterrupt:
+                where = f"; progress saved to {args.checkpoint}" if args.checkpoint else ""
+                print(f"taskhier learn: interrupted during seed {run_seed}{where}", file=sys.stderr)
+                return False
+            finished.append(result)
+            if args.checkpoint is not None:
+                save_progress(args.checkpoint, config, finished, None, None, seeds=seeds)
+        bar.finish()
+    return True
+
+
+@dataclass(frozen=True)
+class SeedJob:
+    """One seed to train in a worker: the run's configuration and, when a checkpoint holds
+    this seed half-trained, its saved state."""
+
+    config: RunConfig = field(repr=False)
+    seed: int
+    resume: dict[str, Any] | None = field(default=None, repr=False)
+
+    def __repr__(self) -> str:
+        return f"seed {self.seed}"
+
+
+def train_seed(job: SeedJob) -> RunResult:
+    """Train one seed from scratch or from its saved state (run in a worker process)."""
+    from taskhier.domains.learning_domains import DOMAINS
+    from taskhier.learning.experiment import train
+
+    config = job.config
+    make_problem = DOMAINS[config.domain].require_learnable(config.domain)
+    return train(
+        config, make_problem(config.variant, config.abstraction), job.seed, resume=job.resume
+    )
+
+
+def _train_parallel(
+    args: argparse.Namespace,
+    config: RunConfig,
+    seeds: list[int],
+    saved: SavedRun,
+    finished: list[RunResult],
+) -> bool:
+    """Train the seeds not yet `finished` in --workers processes or on --ray, adding them to
+    it in seed order, with a bar of seeds done and a checkpoint as each seed finishes;
+    False when interrupted (said, with the finished seeds saved)."""
+    from taskhier.learning.experiment import RunResult, save_progress
+    from taskhier.parallel import run_seeds
+
+    current = saved.current
+    jobs = [
+        SeedJob(config, s, current if current is not None and current["seed"] == s else None)
+        for s in seeds
+        if s not in {r.seed for r in finished}
+    ]
+    # A seed saved half-trained stays in the checkpoint until it finishes.
+    pending = None
+    if current is not None:
+        pending = RunResult(
+            seed=int(current["seed"]),
+            curve=[(int(p[0]), float(p[1])) for p in current["curve"]],
+            stored={k: int(v) for k, v in current["stored"].items()},
+            train_seconds=float(current["train_seconds"]),
+            steps=int(current["steps"]),
+        )
+
+    def save(index: int, result: RunResult) -> None:
+        nonlocal pending
+        finished.append(result)
+        if pending is not None and pending.seed == result.seed:
+            pending = None
+        if args.checkpoint is not None:
+            state = None if pending is None or current is None else current["learner"]
+            save_progress(args.checkpoint, config, finished, pending, state, seeds=seeds)
+
+    label = f"{args.method} on {args.domain}-{config.variant}: seeds"
+    try:
+        run_seeds(
+            train_seed,
+            jobs,
+            workers=args.workers,
+            ray=args.ray,
+            progress=None if args.json else label,
+            on_done=save,
+        )
+    except KeyboardInterrupt:
+        where = f", saved to {args.checkpoint}" if args.checkpoint else ""
+        print(
+            f"taskhier learn: interrupted with {len(finished)} of {len(seeds)} seeds "
+            f"finished{where}",
+            file=sys.stderr,
+        )
+        return False
+    finished.sort(key=lambda r: seeds.index(r.seed))
+    return True
 
 
 def _hierarchy_best(args: argparse.Namespace, variant: str) -> float | None:
