@@ -15,7 +15,6 @@ from __future__ import annotations
 import argparse
 import json
 import statistics
-from concurrent.futures import ProcessPoolExecutor
 from typing import Any
 
 from taskhier.domains.fourroom.learning import (
@@ -27,6 +26,7 @@ from taskhier.domains.fourroom.learning import (
 from taskhier.learning import HierarchicalLearner
 from taskhier.learning.experiment import RunConfig, RunResult, Summary, train
 from taskhier.learning.graph import Context
+from taskhier.parallel import run_seeds
 
 CONTENDERS = {
     "concurrent-all": ("concurrent", "all", "maxq"),
@@ -81,6 +81,9 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--steps", type=int, default=40_000)
     parser.add_argument("--eval-every", type=int, default=2_000)
     parser.add_argument("--workers", type=int, default=2)
+    parser.add_argument(
+        "--ray", metavar="ADDRESS", help="local, auto, HOST:PORT or ray://HOST:PORT"
+    )
     parser.add_argument("--json", action="store_true")
     args = parser.parse_args(argv)
     optimum = optimal_mean_return()
@@ -94,8 +97,9 @@ def main(argv: list[str] | None = None) -> int:
         for label in CONTENDERS
         for seed in range(args.seeds)
     ]
-    with ProcessPoolExecutor(max_workers=args.workers) as pool:
-        done = list(pool.map(one_run, jobs))
+    done = run_seeds(
+        one_run, jobs, workers=args.workers, ray=args.ray, progress=None if args.json else "runs"
+    )
     report: dict[str, Any] = {
         "optimum": optimum,
         "steps": args.steps,

@@ -524,7 +524,7 @@ def main(argv: list[str] | None = None) -> int:
         for condition in conditions
         for mode in MODES
     ]
-    runs = run_jobs(play_one, jobs, args.workers, quiet=args.json, label="matches")
+    runs = run_jobs(play_one, jobs, args.workers, quiet=args.json, label="matches", ray=args.ray)
     by: dict[tuple[str, str], list[dict[str, Any]]] = {}
     for r in runs:
         by.setdefault((r["condition"], r["mode"]), []).append(r)

@@ -31,12 +31,9 @@ import subprocess
 import sys
 import time
 from collections.abc import Callable, Iterable, Mapping
-from concurrent.futures import ProcessPoolExecutor, as_completed
 from typing import Any, Final, TypeVar
 
 import numpy as np
-from rich.console import Console
-from rich.progress import BarColumn, MofNCompleteColumn, Progress, TimeElapsedColumn
 
 import taskhier
 from taskhier.domains.soccer.gamecontroller.controller import MatchRules
@@ -44,6 +41,7 @@ from taskhier.domains.soccer.match import TEAMS, play_match
 from taskhier.domains.soccer.runswift import RunswiftTeam
 from taskhier.domains.soccer.sim.interface import Controller, JointCommand, SensorFrame
 from taskhier.domains.soccer.sim.world import World
+from taskhier.parallel import run_seeds
 
 #: READY and SET are shortened (a referee's 45 s and 5 s) so that the playing time dominates.
 READY_SECONDS: Final = 10.0
@@ -62,7 +60,12 @@ def add_match_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--seeds", type=int, default=20)
     parser.add_argument("--half-seconds", type=float, default=60.0)
     parser.add_argument("--halves", type=int, default=2)
-    parser.add_argument("--workers", type=int, default=2)
+    parser.add_argument("--workers", type=int, default=2, help="seeds at once (--ray: in flight)")
+    parser.add_argument(
+        "--ray",
+        metavar="ADDRESS",
+        help="play the seeds on a Ray cluster: local, auto, HOST:PORT or ray://HOST:PORT",
+    )
     parser.add_argument("--json", action="store_true", help="one JSON object, no progress bar")
 
 
@@ -76,23 +79,17 @@ def match_rules(args: argparse.Namespace) -> MatchRules:
 
 
 def run_jobs(
-    work: Callable[[Job], Out], jobs: list[Job], workers: int, *, quiet: bool, label: str
+    work: Callable[[Job], Out],
+    jobs: list[Job],
+    workers: int,
+    *,
+    quiet: bool,
+    label: str,
+    ray: str | None = None,
 ) -> list[Out]:
-    """`work(job)` for every job in `workers` processes, in job order; a progress bar on
-    stderr unless `quiet`."""
-    console = Console(stderr=True)
-    columns = ("{task.description}", BarColumn(), MofNCompleteColumn(), TimeElapsedColumn())
-    results: dict[int, Out] = {}
-    with (
-        Progress(*columns, console=console, disable=quiet) as progress,
-        ProcessPoolExecutor(max_workers=workers) as pool,
-    ):
-        task = progress.add_task(label, total=len(jobs))
-        futures = {pool.submit(work, job): index for index, job in enumerate(jobs)}
-        for future in as_completed(futures):
-            results[futures[future]] = future.result()
-            progress.advance(task)
-    return [results[i] for i in range(len(jobs))]
+    """`work(job)` for every job in `workers` processes, or on the Ray cluster at `ray`, in
+    job order; a progress bar on stderr unless `quiet`."""
+    return run_seeds(work, jobs, workers=workers, ray=ray, progress=None if quiet else label)
 
 
 def mean_ci(values: Iterable[float]) -> dict[str, float | int | None]:
@@ -343,7 +340,7 @@ def main(argv: list[str] | None = None) -> int:
     header = run_header(args)
     rules = match_rules(args)
     jobs = [(seed, rules) for seed in range(args.seeds)]
-    runs = run_jobs(play_one, jobs, args.workers, quiet=args.json, label="matches")
+    runs = run_jobs(play_one, jobs, args.workers, quiet=args.json, label="matches", ray=args.ray)
     report = {
         "header": header,
         "summary": summarise(runs),

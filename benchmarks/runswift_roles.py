@@ -129,7 +129,7 @@ def main(argv: list[str] | None = None) -> int:
     header = run_header(args)
     rules = match_rules(args)
     jobs = [(seed, variant, rules) for seed in range(args.seeds) for variant in VARIANTS]
-    runs = run_jobs(play_one, jobs, args.workers, quiet=args.json, label="matches")
+    runs = run_jobs(play_one, jobs, args.workers, quiet=args.json, label="matches", ray=args.ray)
     report = {
         "header": header,
         "summary": {

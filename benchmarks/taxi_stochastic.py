@@ -15,7 +15,6 @@ from __future__ import annotations
 import argparse
 import json
 import statistics
-from concurrent.futures import ProcessPoolExecutor
 from typing import Any
 
 import numpy as np
@@ -23,6 +22,7 @@ import numpy as np
 from taskhier.domains.taxi import taxi_problem
 from taskhier.domains.taxi.model import optimal_mean_return, optimal_policy, taxi_mdp
 from taskhier.learning import HierarchicalLearner, evaluate, policy_evaluation
+from taskhier.parallel import run_seeds
 
 VARIANT = "rainy-fickle"
 
@@ -54,13 +54,17 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--steps", type=int, default=150_000)
     parser.add_argument("--repeats", type=int, default=5, help="episodes per start state")
     parser.add_argument("--workers", type=int, default=2)
+    parser.add_argument(
+        "--ray", metavar="ADDRESS", help="local, auto, HOST:PORT or ray://HOST:PORT"
+    )
     parser.add_argument("--json", action="store_true")
     args = parser.parse_args(argv)
     upper = optimal_mean_return(VARIANT)
     lower = observation_policy_value(VARIANT, optimal_policy("rainy"))
     jobs = [(seed, args.steps, args.repeats) for seed in range(args.seeds)]
-    with ProcessPoolExecutor(max_workers=args.workers) as pool:
-        runs = list(pool.map(one_seed, jobs))
+    runs = run_seeds(
+        one_seed, jobs, workers=args.workers, ray=args.ray, progress=None if args.json else "seeds"
+    )
     report: dict[str, Any] = {
         "variant": VARIANT,
         "steps": args.steps,
