@@ -194,6 +194,8 @@ def _ray_session(address: str) -> Iterator[Any]:
     try:
         ray.init(address=address, **options)
     except Exception as error:  # Ray raises ConnectionError, ValueError or RuntimeError
+        if address == RAY_LOCAL:
+            raise ParallelError(f"Ray address 'local': Ray did not start here: {error}") from None
         raise ParallelError(
             f"Ray address {address!r}: cannot use it (expected {ADDRESSES}): {error}"
         ) from None
