@@ -3,12 +3,14 @@
 Plays full matches of each pairing (standing teams as the floor of the world alone, simple
 team against simple team, and the nine-level rUNSWift team against itself), interleaved
 seed by seed so that a busy machine slows every pairing alike, and reports per pairing the
-real-time factor, its ratio to simple v simple (the median of the per-seed ratios), and the
-cost per robot per 10 ms tick split into the world's step (one step moves all robots, so its
-time is shared out over them) and the robot's controller; and what happened (score, falls,
-get-ups, penalties). With `--processes` it also plays simple v simple with one process per
-robot and the GameController in its own process broadcasting UDP (lockstep, pyzmq), checks
-that its match log equals the in-process one and counts the packets that crossed UDP.
+real-time factor (also per CPU second of the process, which a machine busy with other work
+disturbs less than the wall clock), its ratio to simple v simple (the median of the per-seed
+ratios), and the cost per robot per 10 ms tick split into the world's step (one step moves
+all robots, so its time is shared out over them) and the robot's controller; and what
+happened (score, falls, get-ups, penalties). With `--processes` it also plays simple v
+simple with one process per robot and the GameController in its own process broadcasting UDP
+(lockstep, pyzmq), checks that its match log equals the in-process one and counts the
+packets that crossed UDP.
 
 Usage: python benchmarks/soccer_realtime.py [--half-seconds 600] [--seeds 1]
        [--pairings stand,simple,runswift] [--mode polling|hierarchical] [--processes]
@@ -88,8 +90,13 @@ def timed_match(
     def decide(_: World, frames: Mapping[str, SensorFrame]) -> dict[str, JointCommand]:
         return {name: controllers[name].act(frame) for name, frame in frames.items()}
 
+    cpu = time.process_time()
     result = run_match(world, decide, comms=model)
-    return result.to_json(), acts, steps
+    cpu = time.process_time() - cpu
+    out = result.to_json()
+    out["cpu_seconds"] = round(cpu, 3)
+    out["cpu_realtime_factor"] = round(result.simulated_seconds / cpu, 2) if cpu > 0 else 0.0
+    return out, acts, steps
 
 
 def summary(samples: list[float], share: int = 1) -> dict[str, float]:
@@ -153,6 +160,9 @@ def main(argv: list[str] | None = None) -> int:
         entry: dict[str, Any] = {
             "results": results[name],
             "median_realtime_factor": statistics.median(factors),
+            "median_cpu_realtime_factor": statistics.median(
+                r["cpu_realtime_factor"] for r in results[name]
+            ),
             "controller_us_per_robot_tick": summary(acts[name]),
             "world_step_us_per_robot_tick": summary(steps[name], robots),
         }
@@ -184,7 +194,8 @@ def main(argv: list[str] | None = None) -> int:
         cost, world = entry["controller_us_per_robot_tick"], entry["world_step_us_per_robot_tick"]
         ratio = entry.get("ratio_to_simple")
         print(
-            f"{label}: real-time factor {entry['median_realtime_factor']:.1f}×"
+            f"{label}: real-time factor {entry['median_realtime_factor']:.1f}× "
+            f"({entry['median_cpu_realtime_factor']:.1f}× per CPU second)"
             + (f" ({ratio:.2f} of simple v simple)" if ratio is not None else "")
             + f"; per robot tick: world step {world['median']:.1f} µs median, controller "
             f"{cost['median']:.1f} µs median / {cost['p99']:.1f} µs p99"
