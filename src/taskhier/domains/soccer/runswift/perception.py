@@ -292,8 +292,9 @@ class _LocaliserMemory:
 def localiser(game: Module, motion: Module, seed: int = 0) -> Module:
     """The particle filter over the robot's field pose (posts, lines, corners, the circle and
     odometry). Its block is the whole :class:`PoseEstimate` (lost / uncertain / localised),
-    worked out when first read (the behaviours read it every third tick, the filter runs
-    every tick). Each robot's particles draw from ``seed`` and its player number."""
+    worked out when first read: the filter runs every tick, the behaviours (each every
+    third tick, not all in step) read it only in some. Each robot's particles draw from
+    ``seed`` and its player number."""
 
     def observe(
         m: _LocaliserMemory,
