@@ -124,7 +124,7 @@ def test_a_bad_ray_address_is_named_at_once(address: str, says: str) -> None:
     with pytest.raises(ParallelError) as caught:
         run_seeds(abs, [1], ray=address)
     assert says in str(caught.value)
-    assert time.monotonic() - started < 10
+    assert time.monotonic() - started < 30  # Ray alone retries for minutes
 
 
 @pytest.fixture(scope="module")

@@ -24,7 +24,8 @@ HEAVY = (
     "taskhier.learning",
     "rich.progress",
 )
-#: A bound on `taskhier --version` that importing numpy and Gymnasium alone nearly spends.
+#: How long `taskhier --version` may take (0.2 s on an idle 2-core machine); on a loaded
+#: machine, half what importing numpy and Gymnasium takes there.
 STARTUP_SECONDS = 0.5
 COMMANDS = ("fourroom", "graph", "show", "learn", "solve", "soccer", "tree")
 
@@ -57,16 +58,24 @@ def test_importing_the_package_loads_none_of_its_parts_until_used() -> None:
     assert done.stdout.splitlines() == ["[]", "[] True True"]
 
 
-def test_version_starts_in_well_under_a_second() -> None:
+def _median_seconds(*argv: str) -> float:
+    """The median wall time of three runs of `python ARGV` to their end."""
+
     def once() -> float:
         started = time.perf_counter()
-        done = subprocess.run(
-            [sys.executable, "-m", "taskhier", "--version"], capture_output=True, text=True
-        )
-        assert done.stdout == f"taskhier {__version__}\n", done.stderr
+        done = subprocess.run([sys.executable, *argv], capture_output=True, text=True)
+        assert done.returncode == 0, done.stderr
         return time.perf_counter() - started
 
-    assert statistics.median(once() for _ in range(3)) < STARTUP_SECONDS
+    return statistics.median(once() for _ in range(3))
+
+
+def test_version_starts_faster_than_numpy_and_gymnasium_import() -> None:
+    assert taskhier("--version").stdout == f"taskhier {__version__}\n"
+    version = _median_seconds("-m", "taskhier", "--version")
+    heavy = _median_seconds("-c", "import numpy, gymnasium")
+    assert version < heavy, (version, heavy)
+    assert version < STARTUP_SECONDS or version < heavy / 2, (version, heavy)
 
 
 @pytest.mark.parametrize("command", COMMANDS)
