@@ -1,4 +1,8 @@
-"""Flat Q-learning over the primitive actions and the whole state: the baseline."""
+"""Flat Q-learning over the primitive actions and the whole state: the baseline.
+
+The flat module runs in an engine of its own like any hierarchy: its policy learns from the
+last step (Q(s, a) towards r + γ max Q(s', ·)) each time it decides, then explores.
+"""
 
 from __future__ import annotations
 
@@ -7,10 +11,13 @@ from typing import Any
 
 import numpy as np
 
+from taskhier.core.hierarchy import Hierarchy
+from taskhier.execution.instance import Instance
 from taskhier.learning.exploration import EpsilonGreedy, Exploration, greedy_index
-from taskhier.learning.graph import Context, compile_graph, is_learned
+from taskhier.learning.graph import ActionRef, Context, compile_graph, is_learned
 from taskhier.learning.problem import Problem
-from taskhier.learning.tables import ValueTable
+from taskhier.learning.runner import Deciding, build_engine
+from taskhier.learning.tables import RowTable, ValueTable
 
 
 class FlatQLearner:
@@ -35,8 +42,6 @@ class FlatQLearner:
         self.gamma = problem.gamma
         self.exploration: Exploration = exploration or EpsilonGreedy(0.1)
         self.rng = np.random.default_rng(seed)
-        from taskhier.core.hierarchy import Hierarchy
-
         hierarchy = Hierarchy(problem.flat, sensors=problem.hierarchy.sensors)
         self.nodes = compile_graph(hierarchy, is_learned)
         self.node = self.nodes[problem.flat.name]
@@ -46,43 +51,76 @@ class FlatQLearner:
                 f"flat module {problem.flat.name!r} may only take primitive or joint primitive "
                 "actions"
             )
-        self.table = ValueTable("Q[flat]")
+        self.table = RowTable("Q[flat]", [a.name for a in self.actions])
+        self.engine = build_engine(hierarchy, {problem.flat: Deciding(self.decide)})
         self.env = problem.make_env()
         self.env_seed = seed
         self.steps = 0
         self.episodes = 0
+        self._last: tuple[list[float], list[bool], int] | None = None
+        self._reward = 0.0
+        self._flushing = False
         policy = problem.flat.policy
         if is_learned(problem.flat):
             policy.bind(self, self.node)  # type: ignore[union-attr]
 
-    def _values(self, state: Any) -> list[float]:
-        return [self.table.get((state, a.name)) for a in self.actions]
+    def decide(self, inst: Instance) -> Any:
+        """Learn from the last step, then pick the next action in the instance's state."""
+        values, written = self.table.row(inst.state)
+        last = self._last
+        if last is not None:
+            self._update(last, self._reward + self.gamma * max(values))
+        if self._flushing:
+            return self.actions[greedy_index(values)].action
+        index = self.exploration.pick("flat", values, self.rng)
+        self._last = (values, written, index)
+        return self.actions[index].action
 
-    def greedy(self, node: Any, ctx: Context, sensors: Mapping[str, Any]) -> Any:
-        values = self._values(self.node.state_of(sensors))
+    def _update(self, last: tuple[list[float], list[bool], int], target: float) -> None:
+        values, written, index = last
+        old = values[index]
+        values[index] = old + self.alpha * (target - old)
+        if not written[index]:
+            written[index] = True
+            self.table.written += 1
+        self._last = None
+
+    def greedy(self, node: Any, ctx: Context, sensors: Mapping[str, Any]) -> ActionRef:
+        """The greedy primitive in these sensors (for `LearnedPolicy`)."""
+        values = self.table.peek(self.node.state_of(sensors))
         return self.actions[greedy_index(values)]
 
     def run_episode(self, max_steps: int | None = None) -> tuple[float, int]:
         """One learning episode; returns (return, primitive steps)."""
+        problem, env, engine = self.problem, self.env, self.engine
         seed = self.env_seed if self.episodes == 0 else None
-        obs, _ = self.env.reset(seed=seed)
-        state = self.node.state_of(self.problem.sensors(obs))
-        total, start, done = 0.0, self.steps, False
-        while not done:
-            index = self.exploration.pick("flat", self._values(state), self.rng)
-            action = self.actions[index]
-            obs, reward, terminated, truncated, _ = self.env.step(
-                self.problem.encode(action.command(state))
-            )
+        obs, _ = env.reset(seed=seed)
+        engine.reset()
+        self._last = None
+        sensors = problem.sensors(obs)
+        encode, tick, step = problem.encode, engine.tick, env.step
+        total, start = 0.0, self.steps
+        while True:
+            obs, reward, terminated, truncated, _ = step(encode(tick(sensors)))
             self.steps += 1
-            after = self.node.state_of(self.problem.sensors(obs))
-            future = 0.0 if terminated else max(self._values(after))
-            self.table.update((state, action.name), float(reward) + self.gamma * future, self.alpha)
-            total += float(reward)
-            state = after
-            done = bool(terminated or truncated)
-            if max_steps is not None and self.steps - start >= max_steps:
+            self._reward = float(reward)
+            total += self._reward
+            sensors = problem.sensors(obs)
+            if (
+                terminated
+                or truncated
+                or (max_steps is not None and self.steps - start >= max_steps)
+            ):
                 break
+        if self._last is not None:
+            if terminated:
+                self._update(self._last, self._reward + self.gamma * 0.0)
+            else:
+                self._flushing = True
+                try:
+                    tick(sensors)
+                finally:
+                    self._flushing = False
         self.episodes += 1
         return total, self.steps - start
 

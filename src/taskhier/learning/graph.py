@@ -6,7 +6,7 @@ memory), its termination conditions and its actions with the child contexts they
 
 from __future__ import annotations
 
-from collections.abc import Callable, Mapping
+from collections.abc import Callable, Hashable, Mapping
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -58,6 +58,9 @@ class ActionRef:
     parts: tuple[tuple[Node, Context], ...] = ()
     scheme: Scheme | None = None
     leaves: tuple[Primitive, ...] = ()
+    pos: int = -1
+    call: Call | None = None
+    part_calls: tuple[Call, ...] = ()
 
     @property
     def primitive(self) -> bool:
@@ -72,15 +75,29 @@ class ActionRef:
         return out
 
 
-@dataclass
+@dataclass(eq=False)
 class Node:
-    """A module definition compiled for learning."""
+    """A module definition compiled for learning.
+
+    `refs` holds every action the node can take (its own and its exit actions), each at its
+    `pos`; `signature` is shared by nodes whose states are the same function of the sensors;
+    `simple` says every action is primitive and always available; `store` holds a
+    learner's tables of the node; `version` counts the
+    updates of every table in the node's subtree, and `upward` lists the node and every node
+    above it, whose versions an update of this node's tables changes.
+    """
 
     module: Module
     state_of: StateFunction
     learned: bool
     actions: list[ActionRef] = field(default_factory=list)
     by_action: dict[Action, ActionRef] = field(default_factory=dict)
+    refs: list[ActionRef] = field(default_factory=list)
+    signature: Hashable = None
+    simple: bool = False
+    store: Any = None
+    version: int = 0
+    upward: list[Node] = field(default_factory=list)
 
     @property
     def name(self) -> str:
@@ -108,6 +125,26 @@ class Node:
         else:
             action = policy(state)  # type: ignore[operator]
         return self.by_action[action]
+
+
+@dataclass(eq=False)
+class Call:
+    """A node under one invocation context, with the caches of its values: each keyed by a
+    view (one set of sensor values) and the node's version, so that a value is computed once
+    per view and recomputed only after a table below it changed."""
+
+    node: Node
+    context: Context
+    keys: dict[Any, list[Any]] = field(default_factory=dict)
+    value_view: int = -1
+    value_version: int = -1
+    value: float = 0.0
+    values_view: int = -1
+    values_version: int = -1
+    values_of: list[ActionRef] | None = None
+    values: list[float] = field(default_factory=list)
+    options_view: int = -1
+    options: list[ActionRef] = field(default_factory=list)
 
 
 def state_function(hierarchy: Hierarchy, module: Module) -> StateFunction:
@@ -174,7 +211,48 @@ def compile_graph(hierarchy: Hierarchy, learned: Callable[[Module], bool]) -> di
                 goal = ctx.goal
                 if goal is not None and goal.action is not None:
                     child.by_action.setdefault(goal.action, _leaf_ref(-1, goal.action))
+    _link(hierarchy, nodes)
     return nodes
+
+
+def _link(hierarchy: Hierarchy, nodes: dict[str, Node]) -> None:
+    """Positions, shared calls, state signatures and the nodes above each node."""
+    calls: dict[tuple[str, Context], Call] = {}
+
+    def call(child: Node, ctx: Context) -> Call:
+        return calls.setdefault((child.name, ctx), Call(child, ctx))
+
+    above: dict[str, set[str]] = {name: set() for name in nodes}
+    for node in nodes.values():
+        node.refs = list({id(r): r for r in (*node.actions, *node.by_action.values())}.values())
+        for pos, ref in enumerate(node.refs):
+            ref.pos = pos
+            if ref.child is not None:
+                ref.call = call(ref.child, ref.context)
+                above[ref.child.name].add(node.name)
+            ref.part_calls = tuple(call(child, ctx) for child, ctx in ref.parts)
+            for child, _ in ref.parts:
+                above[child.name].add(node.name)
+        node.signature = _signature(hierarchy, node.module)
+        node.simple = node.module.available is None and all(r.primitive for r in node.refs)
+    for node in nodes.values():
+        seen = {node.name}
+        pending = list(above[node.name])
+        while pending:
+            name = pending.pop()
+            if name not in seen:
+                seen.add(name)
+                pending.extend(above[name])
+        node.upward = [node, *(nodes[n] for n in sorted(seen - {node.name}))]
+
+
+def _signature(hierarchy: Hierarchy, module: Module) -> Hashable:
+    """Modules that read the same sensors through the same observation share states."""
+    children = hierarchy.children(module)
+    names = tuple(i if isinstance(i, str) else i.name for i in module.inputs)
+    if any(name in children for name in names):
+        return module.name
+    return (names, module.observe)
 
 
 def _leaf_ref(index: int, action: Action) -> ActionRef:

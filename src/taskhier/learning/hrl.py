@@ -1,8 +1,12 @@
 """Hierarchical learners on a task-hierarchy: MAXQ-Q (Dietterich 2000) and SMDP Q-learning.
 
-Both execute the hierarchy strictly (a child runs until its termination, or until an
-ancestor's termination holds, which ends it too — the ancestor-termination rule) while they
-learn, one primitive step of the environment at a time.
+Both learn while the engine executes the hierarchy strictly (hierarchical mode: a child runs
+until its termination, or until an ancestor's termination holds, which ends it too — the
+ancestor-termination rule), one primitive step of the environment per tick. The learner
+adds no execution of its own: every learned or hand-coded module gets an `InstancePolicy`
+in the learner's engine, and the updates happen at the moments the engine gives: a module
+decides (its last primitive, or its ended child, is learned from first), a waiting or
+exiting ⊗ child is seen after the tick, an ended child is closed when its parent decides.
 
 - **MAXQ-Q** decomposes values: V(a, s) for primitives (expected reward), and completion
   functions C(i, s, a), the value of finishing module i after a ends. With pseudo-rewards,
@@ -15,24 +19,37 @@ learn, one primitive step of the environment at a time.
 
 from __future__ import annotations
 
-from collections.abc import Hashable, Mapping
+from collections.abc import Mapping
 from typing import Any
 
-import numpy as np
-
-from taskhier.core.actions import Scheme
+from taskhier.core.actions import Concurrent, Invoke, Scheme
 from taskhier.core.errors import ExecutionError
+from taskhier.execution.instance import Instance
 from taskhier.learning.exploration import EpsilonGreedy, Exploration, greedy_index
-from taskhier.learning.graph import ActionRef, Context, Node, compile_graph, is_learned
+from taskhier.learning.graph import ActionRef, Call, Context, Node, compile_graph, is_learned
 from taskhier.learning.problem import NoAbstraction, Problem
+from taskhier.learning.runner import EngineLearner, Slot
 from taskhier.learning.tables import ValueTable
 
 METHODS = ("maxq", "smdp")
+_MISSING = object()
 
-Frame = tuple[Node, Context]
+
+class _Store:
+    """The tables of one node."""
+
+    __slots__ = ("completion", "internal", "leaves", "q")
+
+    def __init__(
+        self, completion: ValueTable, internal: ValueTable | None, leaves: ValueTable, q: ValueTable
+    ) -> None:
+        self.completion = completion
+        self.internal = internal
+        self.leaves = leaves
+        self.q = q
 
 
-class HierarchicalLearner:
+class HierarchicalLearner(EngineLearner):
     """Learns the policies of the modules whose policy is a `LearnedPolicy`.
 
     `method` is "maxq" or "smdp"; `alpha` the learning rate; `all_states` switches on
@@ -54,13 +71,11 @@ class HierarchicalLearner:
             raise ValueError(f"method must be one of {', '.join(METHODS)}, got {method!r}")
         if not 0 < alpha <= 1:
             raise ValueError(f"alpha must be in (0, 1], got {alpha}")
-        self.problem = problem
         self.method = method
+        self.smdp = method == "smdp"
         self.alpha = alpha
         self.gamma = problem.gamma
-        self.exploration: Exploration = exploration or EpsilonGreedy(0.1)
         self.all_states = all_states and method == "maxq"
-        self.rng = np.random.default_rng(seed)
         self.nodes = compile_graph(problem.hierarchy, is_learned)
         self.root = self.nodes[problem.hierarchy.root.name]
         self.abstraction = problem.abstraction if method == "maxq" else NoAbstraction()
@@ -68,320 +83,450 @@ class HierarchicalLearner:
         self.internal = {n: ValueTable(f"C~[{n}]") for n in problem.pseudo_rewards}
         self.leaves = {n: ValueTable(f"V[{n}]") for n in self.nodes}
         self.q = {n: ValueTable(f"Q[{n}]") for n in self.nodes}
-        self.env = problem.make_env()
-        self.env_seed = seed
-        self.sensors: dict[str, Any] = {}
-        self.info: dict[str, Any] = {}
-        self.terminated = False
-        self.truncated = False
-        self.steps = 0
-        self.episodes = 0
-        self._memo: dict[Hashable, float] = {}
-        self._greedy_memo: dict[Hashable, ActionRef] = {}
+        for name, node in self.nodes.items():
+            node.store = _Store(
+                self.completion[name], self.internal.get(name), self.leaves[name], self.q[name]
+            )
+        self.calls: dict[tuple[str, Context], Call] = {}
+        self.call_of: dict[Invoke, Call] = {}
+        for node in self.nodes.values():
+            for ref in node.refs:
+                self._index(ref)
+        self.root_call = self._call(self.root, Context())
+        self.greedy_memo: dict[tuple[Call, tuple[Any, ...]], tuple[int, ActionRef]] = {}
+        super().__init__(
+            problem,
+            problem.hierarchy,
+            {node.module: node for node in self.nodes.values()},
+            exploration or EpsilonGreedy(0.1),
+            seed,
+        )
+        self.by_instance: dict[Instance, Slot] = {}
+        for slot in self.slots:
+            self.by_instance[slot.inst] = slot
+        for slot in self.slots:
+            for ref in slot.node.refs:
+                slot.kids[ref.pos] = self._kid_slots(slot, ref)
+        self.root_slot = self.by_instance[self.engine.instance(problem.hierarchy.root.name)]
+        self.engine.on_interrupt(self._interrupted)
         for module in problem.hierarchy.modules.values():
-            policy = module.policy
             if is_learned(module):
-                policy.bind(self, self.nodes[module.name])  # type: ignore[union-attr]
+                module.policy.bind(self, self.nodes[module.name])  # type: ignore[union-attr]
+
+    # ----------------------------------------------------------------- building
+    def _call(self, node: Node, ctx: Context) -> Call:
+        return self.calls.setdefault((node.name, ctx), Call(node, ctx))
+
+    def _index(self, ref: ActionRef) -> None:
+        if ref.call is not None:
+            self.calls.setdefault((ref.call.node.name, ref.call.context), ref.call)
+            if isinstance(ref.action, Invoke):
+                self.call_of[ref.action] = ref.call
+        if isinstance(ref.action, Concurrent):
+            for invoke, call in zip(ref.action.invokes(), ref.part_calls, strict=True):
+                self.calls.setdefault((call.node.name, call.context), call)
+                self.call_of[invoke] = call
+
+    def _kid_slots(self, slot: Slot, ref: ActionRef) -> tuple[Slot, ...]:
+        action = ref.action
+        children = slot.inst.children
+        if isinstance(action, Invoke) and ref.call is not None:
+            return (self.by_instance[children[action.instance]],)
+        if isinstance(action, Concurrent):
+            return tuple(self.by_instance[children[i.instance]] for i in action.invokes())
+        return ()
 
     # ----------------------------------------------------------------- values
-    def _ckey(self, node: Node, ctx: Context, ref: ActionRef, state: Any) -> Hashable:
-        return self.abstraction.completion_key(node.name, ctx.params, ref.name, state)
+    def _state(self, node: Node) -> Any:
+        """The node's state in the current view: as the engine sensed it when it has, else
+        from the node's state function (for children that are not running)."""
+        states = self.states
+        state = states.get(node.signature, _MISSING)
+        if state is _MISSING:
+            state = states[node.signature] = node.state_of(self.sensors)
+        return state
 
-    def leaf_value(self, node: Node, ref: ActionRef, state: Any) -> float:
-        return self.leaves[node.name].get(self.abstraction.leaf_key(node.name, ref.name, state))
+    def _keys(self, call: Call, ref: ActionRef, state: Any) -> tuple[Any, Any]:
+        """The (completion or Q key, primitive reward key) of one action in one state."""
+        row = call.keys.get(state)
+        if row is None:
+            row = call.keys[state] = [None] * len(call.node.refs)
+        keys = row[ref.pos]
+        if keys is None:
+            node = call.node.name
+            params = call.context.params
+            if self.smdp:
+                keys = row[ref.pos] = ((state, params, ref.name), None)
+            else:
+                leaf = self.abstraction.leaf_key(node, ref.name, state) if ref.primitive else None
+                completion = self.abstraction.completion_key(node, params, ref.name, state)
+                keys = row[ref.pos] = (completion, leaf)
+        return keys  # type: ignore[no-any-return]
 
-    def action_value(
-        self, node: Node, ctx: Context, ref: ActionRef, sensors: Mapping[str, Any], internal: bool
-    ) -> float:
-        """Q(i, s, a): V(a, s) + C(i, s, a) for MAXQ, the learned Q for SMDP."""
-        state = node.state_of(sensors)
-        if self.method == "smdp":
-            return self.q[node.name].get((state, ctx.params, ref.name))
-        table = self.internal.get(node.name) if internal else None
-        table = table or self.completion[node.name]
-        completion = table.get(self._ckey(node, ctx, ref, state))
+    def _qvalue(self, call: Call, ref: ActionRef, state: Any, internal: bool) -> float:
+        store: _Store = call.node.store
+        key, leaf = self._keys(call, ref, state)
+        if self.smdp:
+            q = store.q
+            return q.values.get(key, q.default)
+        table = store.internal if internal and store.internal else store.completion
+        completion = table.values.get(key, table.default)
         if ref.parts:
-            return self.concurrent_value(ref, sensors) + completion
-        if ref.child is None:
-            return self.leaf_value(node, ref, state) + completion
-        return self.value(ref.child, ref.context, sensors) + completion
+            return self._concurrent_value(ref) + completion
+        if ref.call is None:
+            leaves = store.leaves
+            return leaves.values.get(leaf, leaves.default) + completion
+        return self._value(ref.call) + completion
 
-    def concurrent_value(self, ref: ActionRef, sensors: Mapping[str, Any]) -> float:
-        """V(⊗, s) from the children's values: their sum with independent rewards; with a
-        common reward the slowest child's (ALL) or the fastest child's (ANY, CONTINUE).
+    def _internal_values(self, call: Call, refs: list[ActionRef], state: Any) -> list[float]:
+        """The internal values of `refs` in the current view, kept until a table below the
+        node changes (a leaf-level node's own updates patch them: see `_patch`)."""
+        if (
+            call.values_view == self.view
+            and call.values_version == call.node.version
+            and call.values_of is refs
+        ):
+            return call.values
+        if call.node.simple:
+            values = self._leaf_values(call, refs, state, True)
+        else:
+            values = [self._qvalue(call, r, state, True) for r in refs]
+        call.values_view, call.values_version = self.view, call.node.version
+        call.values_of, call.values = refs, values
+        return values
 
-        With stochastic durations the min/max of expected values only approximates the
-        value of the min/max duration."""
-        values = [self.value(child, cctx, sensors) for child, cctx in ref.parts]
-        if all(child.name in self.problem.reward_channels for child, _ in ref.parts):
+    def _leaf_values(
+        self, call: Call, refs: list[ActionRef], state: Any, internal: bool
+    ) -> list[float]:
+        """The values of a leaf-level node's primitives, in one pass over its tables."""
+        store: _Store = call.node.store
+        keys = [self._keys(call, r, state) for r in refs]
+        if self.smdp:
+            q, default = store.q.values, store.q.default
+            return [q.get(key, default) for key, _ in keys]
+        table = store.internal if internal and store.internal else store.completion
+        completion, default = table.values, table.default
+        leaves, zero = store.leaves.values, store.leaves.default
+        return [leaves.get(leaf, zero) + completion.get(key, default) for key, leaf in keys]
+
+    def _patch(self, call: Call, key: Any, leaf: Any) -> None:
+        """After a leaf-level node's update of `key` (and `leaf`), recompute only the kept
+        values that read them: the others are unchanged, bit for bit."""
+        refs = call.values_of
+        if call.values_view != self.view or refs is None:
+            return
+        if call.values_version == call.node.version:
+            return
+        state = self._state(call.node)
+        values = call.values
+        for i, ref in enumerate(refs):
+            ck, lk = self._keys(call, ref, state)
+            if ck == key or (lk is not None and lk == leaf):
+                values[i] = self._qvalue(call, ref, state, True)
+        call.values_version = call.node.version
+
+    def _concurrent_value(self, ref: ActionRef) -> float:
+        values = [self._value(call) for call in ref.part_calls]
+        if all(call.node.name in self.problem.reward_channels for call in ref.part_calls):
             return sum(values)
         return min(values) if ref.scheme is Scheme.ALL else max(values)
 
-    def value(self, node: Node, ctx: Context, sensors: Mapping[str, Any]) -> float:
-        """V(i, s) = max over i's eligible actions of Q(i, s, a) (external values)."""
-        key = (node.name, ctx.params, tuple(sensors.values()))
-        found = self._memo.get(key)
-        if found is not None:
-            return found
-        refs = self.options(node, ctx, sensors)
-        best = max(self.action_value(node, ctx, r, sensors, internal=False) for r in refs)
-        self._memo[key] = best
+    def _value(self, call: Call) -> float:
+        """V(i, s): the best external value of the call's options, cached per view and
+        version (a value is recomputed only after a table below the node changed)."""
+        node = call.node
+        if call.value_view == self.view and call.value_version == node.version:
+            return call.value
+        state = self._state(node)
+        refs = self._options(call, state)
+        if node.simple and (self.smdp or not node.store.internal):
+            best = max(self._internal_values(call, refs, state))
+        elif node.simple:
+            best = max(self._leaf_values(call, refs, state, False))
+        else:
+            best = max(self._qvalue(call, r, state, False) for r in refs)
+        call.value_view, call.value_version, call.value = self.view, node.version, best
         return best
 
-    def options(self, node: Node, ctx: Context, sensors: Mapping[str, Any]) -> list[ActionRef]:
-        """What the module may do in this state: its exit action when an exit with an action
-        holds (forced), a hand-coded module's own choice, else the eligible actions."""
-        state = node.state_of(sensors)
-        ex = node.exit_in(ctx, state)
-        if ex is not None and ex.action is not None:
-            return [node.by_action[ex.action]]
-        if not node.learned:
-            return [node.fixed_choice(state, ctx, None)]
-        return self.eligible(node, ctx, sensors)
+    def _greedy(self, call: Call, state: Any) -> tuple[ActionRef, float]:
+        """The greedy action (internal values) and its internal value."""
+        refs = self._options(call, state)
+        values = self._internal_values(call, refs, state)
+        index = greedy_index(values)
+        return refs[index], values[index]
 
-    def eligible(self, node: Node, ctx: Context, sensors: Mapping[str, Any]) -> list[ActionRef]:
+    def _options(self, call: Call, state: Any) -> list[ActionRef]:
+        """What the module may do: its exit action when an exit with an action holds
+        (forced), a hand-coded module's own choice, else the eligible actions."""
+        if call.options_view == self.view:
+            return call.options
+        node = call.node
+        ex = node.exit_in(call.context, state)
+        if ex is not None and ex.action is not None:
+            options = [node.by_action[ex.action]]
+        elif not node.learned:
+            options = [node.fixed_choice(state, call.context, None)]
+        else:
+            options = self._eligible(call, state)
+        call.options_view, call.options = self.view, options
+        return options
+
+    def _eligible(self, call: Call, state: Any) -> list[ActionRef]:
         """Actions that may be started: not a child whose termination already holds."""
+        node = call.node
+        if node.simple:
+            return node.actions
         out = []
         allowed = node.module.available
-        offered = None if allowed is None else allowed(node.state_of(sensors))
+        offered = None if allowed is None else allowed(state)
         for ref in node.actions:
             if offered is not None and ref.action not in offered:
                 continue
-            child = ref.child
-            if child is not None:
-                ex = child.exit_in(ref.context, child.state_of(sensors))
-                if ex is not None and ex.action is None:
-                    continue
+            if ref.call is not None and self._ended_at_once(ref.call):
+                continue
             if ref.parts:
-                ended = [self._ended_at_once(c, cctx, sensors) for c, cctx in ref.parts]
+                ended = [self._ended_at_once(c) for c in ref.part_calls]
                 if all(ended) or (ref.scheme is not Scheme.ALL and any(ended)):
                     continue
             out.append(ref)
         if not out:
             raise ExecutionError(
-                f"{node.name}: no action can be started in state {node.state_of(sensors)!r} "
+                f"{node.name}: no action can be started in state {state!r} "
                 "(every child's termination already holds)"
             )
         return out
 
-    @staticmethod
-    def _ended_at_once(node: Node, ctx: Context, sensors: Mapping[str, Any]) -> bool:
-        ex = node.exit_in(ctx, node.state_of(sensors))
+    def _ended_at_once(self, call: Call) -> bool:
+        ex = call.node.exit_in(call.context, self._state(call.node))
         return ex is not None and ex.action is None
 
+    # ----------------------------------------------------------------- public values
+    def _at(self, node: Node, ctx: Context, sensors: Mapping[str, Any]) -> Call:
+        self.new_view(sensors)
+        return self._call(node, ctx)
+
+    def value(self, node: Node, ctx: Context, sensors: Mapping[str, Any]) -> float:
+        """V(i, s) = max over i's eligible actions of Q(i, s, a) (external values)."""
+        return self._value(self._at(node, ctx, sensors))
+
+    def action_value(
+        self, node: Node, ctx: Context, ref: ActionRef, sensors: Mapping[str, Any], internal: bool
+    ) -> float:
+        """Q(i, s, a): V(a, s) + C(i, s, a) for MAXQ, the learned Q for SMDP."""
+        call = self._at(node, ctx, sensors)
+        return self._qvalue(call, ref, self._state(node), internal)
+
+    def options(self, node: Node, ctx: Context, sensors: Mapping[str, Any]) -> list[ActionRef]:
+        """What the module may do in these sensors (see `_options`)."""
+        call = self._at(node, ctx, sensors)
+        return self._options(call, self._state(node))
+
     def greedy(self, node: Node, ctx: Context, sensors: Mapping[str, Any]) -> ActionRef:
-        """The greedy action of a learned module (internal values)."""
-        key = (node.name, ctx.params, tuple(sensors.values()))
-        found = self._greedy_memo.get(key)
-        if found is None:
-            refs = self.options(node, ctx, sensors)
-            values = [self.action_value(node, ctx, r, sensors, internal=True) for r in refs]
-            found = self._greedy_memo[key] = refs[greedy_index(values)]
-        return found
+        """The greedy action of a learned module (internal values), as `LearnedPolicy`
+        asks for it; kept per sensor values until a table below the module changes."""
+        call = self._call(node, ctx)
+        key = (call, tuple(sensors.values()))
+        found = self.greedy_memo.get(key)
+        if found is not None and found[0] == node.version:
+            return found[1]
+        self.new_view(sensors)
+        best = self._greedy(call, self._state(node))[0]
+        self.greedy_memo[key] = (node.version, best)
+        return best
 
-    def clear_memo(self) -> None:
-        """Forget cached values and greedy choices after values change (both are keyed by
-        the sensors, so while nothing is learned they stay valid across ticks)."""
-        self._memo.clear()
-        self._greedy_memo.clear()
+    def run_episode(self, max_steps: int | None = None) -> tuple[float, int]:
+        """One learning episode (see `EngineLearner.run_episode`); greedy choices kept for
+        evaluations are forgotten, since the values change."""
+        self.greedy_memo.clear()
+        return super().run_episode(max_steps)
 
-    # ----------------------------------------------------------------- acting
-    def _choose(self, node: Node, ctx: Context, call: Any) -> ActionRef:
-        sensors = self.sensors
-        if not node.learned:
-            return node.fixed_choice(node.state_of(sensors), ctx, call)
-        refs = self.eligible(node, ctx, sensors)
-        values = [self.action_value(node, ctx, r, sensors, internal=True) for r in refs]
-        return refs[self.exploration.pick(node.name, values, self.rng)]
+    # ----------------------------------------------------------------- deciding
+    def decide(self, inst: Instance) -> Any:
+        """The policy of every module in the learner's engine: learn from what the instance
+        did since its last decision, then choose (explore) and note what it started."""
+        slot = self.by_instance[inst]
+        node = slot.node
+        state = inst.state
+        self.states[node.signature] = state
+        if self.flushing:
+            return self._flush_choice(slot, inst, state)
+        if slot.open:
+            if slot.pending is not None:
+                self.settle(slot, False, state)
+        else:
+            self.open_slot(slot, self.call_of.get(inst.call, self.root_call), False)  # type: ignore[arg-type]
+        call = slot.call
+        assert call is not None
+        if node.learned:
+            refs = self._eligible(call, state)
+            values = self._internal_values(call, refs, state)
+            ref = refs[self.exploration.pick(node.name, values, self.rng)]
+        else:
+            given = None if slot.lockstep or slot is self.root_slot else inst.call
+            ref = node.fixed_choice(state, call.context, given)
+        self.begin(slot, ref, state)
+        return ref.action
 
-    def _step(self, command: Mapping[str, Any]) -> float:
-        obs, reward, terminated, truncated, info = self.env.step(self.problem.encode(command))
-        self.sensors = self.problem.sensors(obs)
-        self.info = info
-        self.terminated = bool(terminated)
-        self.truncated = bool(truncated)
-        self.steps += 1
-        return float(reward)
+    def _flush_choice(self, slot: Slot, inst: Instance, state: Any) -> Any:
+        """At the end of a truncated episode: learn, but start nothing and draw nothing."""
+        if slot.open and slot.pending is not None:
+            self.settle(slot, False, state)
+        call = slot.call if slot.open else self.call_of.get(inst.call, self.root_call)  # type: ignore[arg-type]
+        assert call is not None
+        if call.node.learned:
+            return self._eligible(call, state)[0].action
+        return call.node.fixed_choice(state, call.context, None).action
 
-    def _channel(self, node: Node, reward: float) -> float:
-        channel = self.problem.reward_channels.get(node.name)
-        return reward if channel is None else float(self.info["rewards"][channel])
+    def begin(self, slot: Slot, ref: ActionRef, state: Any) -> None:
+        """Note the action the slot starts now; open the children it invokes."""
+        slot.pending = ref
+        slot.pending_state = state
+        slot.seq = [state]
+        slot.tick = self.tick
+        slot.exit_taken = False
+        slot.interrupted = False
+        if ref.call is not None:
+            self.open_slot(slot.kids[ref.pos][0], ref.call, False)
+        elif ref.parts:
+            for kid, call in zip(slot.kids[ref.pos], ref.part_calls, strict=True):
+                self.open_slot(kid, call, True)
+            slot.acc_total = 0.0
+            slot.acc_steps = 0
+            self.owners.append(slot)
+        else:
+            self.acting.append(slot)
 
-    def _ancestor_done(self, stack: tuple[Frame, ...]) -> bool:
-        for node, ctx in stack:
-            ex = node.exit_in(ctx, node.state_of(self.sensors))
-            if ex is not None and ex.action is None:
-                return True
-        return False
+    def _interrupted(self, inst: Instance) -> None:
+        """An ancestor's exit or an ANY ⊗ ended the instance; a slot with nothing pending
+        (opened, about to be restarted) has nothing to learn from it."""
+        slot = self.by_instance.get(inst)
+        if slot is not None and slot.open and slot.pending is not None:
+            slot.interrupted = True
 
-    def _run(
-        self, node: Node, ctx: Context, call: Any, stack: tuple[Frame, ...]
-    ) -> tuple[list[dict[str, Any]], float, int]:
-        """Execute `node` until it terminates; return the states passed, reward and duration."""
-        seq: list[dict[str, Any]] = []
-        total = 0.0
-        duration = 0
-        inner = (*stack, (node, ctx))
-        while not (self.terminated or self.truncated):
-            before = self.sensors
-            state = node.state_of(before)
-            ex = node.exit_in(ctx, state)
-            if (ex is not None and ex.action is None) or self._ancestor_done(stack):
-                break
-            forced = ex.action if ex is not None else None
-            ref = node.by_action[forced] if forced is not None else self._choose(node, ctx, call)
-            if ref.child is None and not ref.parts:
-                reward = self._step(ref.command(state))
-                self._learn_leaf(node, ref, state, reward)
-                child_seq, child_reward, child_steps = [before], reward, 1
-            else:
-                if ref.parts:
-                    child_seq, child_reward, child_steps = self._run_concurrent(ref, inner)
-                else:
-                    assert ref.child is not None
-                    child_seq, child_reward, child_steps = self._run(
-                        ref.child, ref.context, ref.action, inner
-                    )
-                if child_steps == 0:
-                    raise ExecutionError(
-                        f"{node.name}: {ref.name} ended without acting in state {state!r}"
-                    )
-            ended = ex is not None or self._ends(node, ctx, stack)
-            self._learn(node, ctx, ref, child_seq, child_reward, child_steps, ended)
-            total += (self.gamma**duration) * child_reward
-            duration += child_steps
-            seq.extend(child_seq)
-            if ex is not None:
-                break
-        self.exploration.subtask_ended(node.name)
-        return seq, total, duration
-
-    def _learn_leaf(self, node: Node, ref: ActionRef, state: Any, reward: float) -> None:
-        if self.method == "maxq":
-            key = self.abstraction.leaf_key(node.name, ref.name, state)
-            self.leaves[node.name].update(key, reward, self.alpha)
-            self.clear_memo()
-
-    def _run_concurrent(
-        self, ref: ActionRef, stack: tuple[Frame, ...]
-    ) -> tuple[list[dict[str, Any]], float, int]:
-        """Run a ⊗'s children in lockstep under its scheme; each learns from its own steps."""
-        seq: list[dict[str, Any]] = []
-        total = 0.0
-        duration = 0
-        parts = ref.parts
-        every = ref.scheme is Scheme.ALL
-        while not (self.terminated or self.truncated) and not self._ancestor_done(stack):
-            before = self.sensors
-            states = [child.state_of(before) for child, _ in parts]
-            exits = [c.exit_in(cctx, st) for (c, cctx), st in zip(parts, states, strict=True)]
-            at_exit = [ex is not None for ex in exits]
-            if every and all(at_exit) and all(ex.action is None for ex in exits if ex):
-                break
-            if not every and any(ex is not None and ex.action is None for ex in exits):
-                break
-            final = all(at_exit) if every else any(at_exit)
-            chosen: list[ActionRef | None] = []
-            for (child, cctx), ex in zip(parts, exits, strict=True):
-                if ex is not None and (final or not every):
-                    chosen.append(None if ex.action is None else child.by_action[ex.action])
-                elif ex is not None:
-                    chosen.append(None)
-                else:
-                    chosen.append(self._choose(child, cctx, None))
-            command = ref.command(before)
-            for kid, st in zip(chosen, states, strict=True):
-                if kid is not None:
-                    command.update(kid.command(st))
-            reward = self._step(command)
-            for (child, cctx), kid, st, ended in zip(parts, chosen, states, at_exit, strict=True):
-                if kid is None:
+    # ----------------------------------------------------------------- after a tick
+    def after_tick(self) -> None:
+        """What the engine did without asking: an ALL ⊗'s child waited at its exit, a
+        child took its exit action or ended without one; running parents note their state."""
+        now = self.tick
+        for slot in list(self.open):
+            if slot.tick == now:
+                continue
+            inst = slot.inst
+            pending = slot.pending
+            if inst.active:
+                if pending is None:
                     continue
-                own = self._channel(child, reward)
-                self._learn_leaf(child, kid, st, own)
-                self._learn(child, cctx, kid, [before], own, 1, ended or self.terminated)
-            total += (self.gamma**duration) * reward
-            duration += 1
-            seq.append(before)
-            if final:
-                break
-        for child, _ in parts:
-            self.exploration.subtask_ended(child.name)
-        return seq, total, duration
+                if pending.call is None and not pending.parts:
+                    self.states[slot.node.signature] = inst.state
+                    self.settle(slot, False, inst.state)
+                elif not self.flushing:
+                    slot.seq.append(inst.state)
+                continue
+            if slot.interrupted or slot.exit_taken:
+                continue
+            call = slot.call
+            assert call is not None
+            ex = slot.node.exit_in(call.context, inst.state)
+            if ex is None or (ex.action is None and not slot.lockstep):
+                continue
+            self.states[slot.node.signature] = inst.state
+            if pending is not None:
+                self.settle(slot, False, inst.state)
+            if ex.action is not None and not self.flushing:
+                ref = slot.node.by_action[ex.action]
+                if not ref.primitive:
+                    raise ExecutionError(
+                        f"{slot.inst.path}: learning supports primitive exit actions only, "
+                        f"not {ref.name}"
+                    )
+                self.begin(slot, ref, inst.state)
+                slot.exit_taken = True
 
-    def _ends(self, node: Node, ctx: Context, stack: tuple[Frame, ...]) -> bool:
-        if self.terminated:
-            return True
-        ex = node.exit_in(ctx, node.state_of(self.sensors))
-        return (ex is not None and ex.action is None) or self._ancestor_done(stack)
+    # ----------------------------------------------------------------- learning
+    def settle(self, slot: Slot, ended: bool, after: Any = _MISSING) -> None:
+        """Learn from the slot's pending action, which has just finished: a primitive
+        (its reward is known), an ended child (closed first), or a ⊗ (its children first)."""
+        ref = slot.pending
+        assert ref is not None and slot.call is not None
+        node = slot.node
+        if ref.parts:
+            kids = [k for k in slot.kids[ref.pos] if k.open]
+            for kid in kids:
+                if kid.pending is not None:
+                    self.settle(kid, kid.exit_taken or self.terminated)
+            for kid in kids:
+                self.shut(kid)
+            reward, steps = slot.acc_total, slot.acc_steps
+            self.owners.remove(slot)
+            if steps == 0:
+                raise ExecutionError(
+                    f"{node.name}: {ref.name} ended without acting in state {slot.pending_state!r}"
+                )
+        elif ref.call is not None:
+            child = slot.kids[ref.pos][0]
+            reward, steps = self.close(child, self.terminated or not child.inst.active)
+            if steps == 0:
+                raise ExecutionError(
+                    f"{node.name}: {ref.name} ended without acting in state {slot.pending_state!r}"
+                )
+        else:
+            reward, steps = slot.reward, 1
+            if not self.smdp:
+                leaf = self._keys(slot.call, ref, slot.pending_state)[1]
+                if node.store.leaves.update(leaf, reward, self.alpha):
+                    self._changed(node)
+        if after is _MISSING:
+            after = self._state(node)
+        self._learn(slot, ref, reward, steps, ended, after)
+        if node.simple:
+            key, leaf = self._keys(slot.call, ref, slot.pending_state)
+            self._patch(slot.call, key, None if self.smdp else leaf)
+        slot.total += (self.gamma**slot.duration) * reward
+        slot.duration += steps
+        slot.pending = None
+
+    def _changed(self, node: Node) -> None:
+        for above in node.upward:
+            above.version += 1
 
     def _learn(
-        self,
-        node: Node,
-        ctx: Context,
-        ref: ActionRef,
-        seq: list[dict[str, Any]],
-        reward: float,
-        steps: int,
-        ended: bool,
+        self, slot: Slot, ref: ActionRef, reward: float, steps: int, ended: bool, after: Any
     ) -> None:
-        after = self.sensors
+        call = slot.call
+        assert call is not None
+        node = call.node
         gamma = self.gamma
-        if self.method == "smdp":
+        seq = slot.seq
+        if self.smdp:
             future = 0.0
             if not ended:
-                future = max(
-                    self.action_value(node, ctx, r, after, True)
-                    for r in self.options(node, ctx, after)
-                )
-            key = (node.state_of(seq[0]), ctx.params, ref.name)
-            self.q[node.name].update(key, reward + gamma**steps * future, self.alpha)
-            self.clear_memo()
+                future = max(self._qvalue(call, r, after, True) for r in self._options(call, after))
+            key = self._keys(call, ref, seq[0])[0]
+            if node.store.q.update(key, reward + gamma**steps * future, self.alpha):
+                self._changed(node)
             return
+        store: _Store = node.store
         pseudo = self.problem.pseudo_rewards.get(node.name)
         if ended:
             external = 0.0
-            internal = pseudo(node.state_of(after), ctx.goal) if pseudo is not None else 0.0
+            internal = pseudo(after, call.context.goal) if pseudo is not None else 0.0
         else:
-            best = self.greedy(node, ctx, after)
-            external = self.action_value(node, ctx, best, after, internal=False)
-            internal = self.action_value(node, ctx, best, after, internal=True)
+            best, internal = self._greedy(call, after)
+            same = not store.internal
+            external = internal if same else self._qvalue(call, best, after, False)
         starts = list(enumerate(reversed(seq), 1)) if self.all_states else [(steps, seq[0])]
-        table = self.completion[node.name]
-        inner = self.internal.get(node.name)
-        for n, sensors in starts:
-            ckey = self._ckey(node, ctx, ref, node.state_of(sensors))
-            table.update(ckey, gamma**n * external, self.alpha)
+        table = store.completion
+        inner = store.internal
+        changed = inner is not None and not inner
+        for n, state in starts:
+            key = self._keys(call, ref, state)[0]
+            changed |= table.update(key, gamma**n * external, self.alpha)
             if inner is not None:
-                inner.update(ckey, gamma**n * internal, self.alpha)
-        self.clear_memo()
+                changed |= inner.update(key, gamma**n * internal, self.alpha)
+        if changed:
+            self._changed(node)
 
-    # ----------------------------------------------------------------- episodes
-    def run_episode(self, max_steps: int | None = None) -> tuple[float, int]:
-        """One learning episode from a random start; returns (return, primitive steps).
-
-        A root that exits before the environment ends the episode is started again.
-        """
-        seed = self.env_seed if self.episodes == 0 else None
-        obs, _ = self.env.reset(seed=seed)
-        self.sensors = self.problem.sensors(obs)
-        self.terminated = self.truncated = False
-        self.clear_memo()
-        start = self.steps
-        total = 0.0
-        while not (self.terminated or self.truncated):
-            _, more, steps = self._run(self.root, Context(), None, ())
-            total += more
-            if steps == 0:
-                raise ExecutionError(
-                    f"{self.root.name}: the root terminates at once in state "
-                    f"{self.root.state_of(self.sensors)!r}"
-                )
-            if max_steps is not None and self.steps - start >= max_steps:
-                break
-        self.episodes += 1
-        return total, self.steps - start
-
+    # ----------------------------------------------------------------- reporting
     def stored_values(self) -> dict[str, int]:
         """How many values each table holds (only written entries count)."""
         tables: list[ValueTable] = []
