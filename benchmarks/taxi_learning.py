@@ -6,9 +6,12 @@ because the dry taxi is deterministic), the primitive steps each method needs to
 and without state abstraction, SMDP-Q and flat Q.
 
 Figure 5: training throughput (primitive steps per second, evaluation excluded) of flat Q and
-MAXQ-Q, median of 5 runs, the runs of the two methods interleaved.
+MAXQ-Q against the raw environment (Taxi-v4's env.step in a loop with random actions, the
+ceiling any learner's rate is measured against), median of 5 runs, the runs of the three
+interleaved, with each learner's rate as a fraction of the raw one.
 
 Usage: python benchmarks/taxi_learning.py [--seeds 10] [--quick] [--json] [--plot FILE.png]
+       python benchmarks/taxi_learning.py --throughput [--runs 5]   # figure 5 only
 """
 
 from __future__ import annotations
@@ -22,6 +25,8 @@ import time
 from concurrent.futures import ProcessPoolExecutor
 from dataclasses import asdict, replace
 from typing import Any
+
+import numpy as np
 
 from taskhier.domains.taxi import taxi_problem
 from taskhier.domains.taxi.model import optimal_mean_return
@@ -51,8 +56,25 @@ def one_run(job: tuple[str, RunConfig, int]) -> tuple[str, dict[str, Any]]:
     }
 
 
+def raw_rate(steps: int) -> float:
+    """Steps per second of Taxi-v4 alone: env.step with random actions, resetting at the end
+    of each episode, as the learners' environment is made."""
+    env = taxi_problem("dry").make_env()
+    actions = np.random.default_rng(0).integers(6, size=steps).tolist()
+    env.reset(seed=0)
+    step, reset = env.step, env.reset
+    started = time.perf_counter()
+    for action in actions:
+        _, _, terminated, truncated, _ = step(action)
+        if terminated or truncated:
+            reset()
+    return steps / (time.perf_counter() - started)
+
+
 def throughput(method: str, steps: int) -> float:
     """Primitive steps per second of training alone (no evaluation)."""
+    if method == "raw":
+        return raw_rate(steps)
     config = RunConfig("taxi", "dry", method, steps=steps, alpha=0.5)
     learner = build_learner(config, taxi_problem("dry"), seed=0)
     started = time.perf_counter()
@@ -68,7 +90,16 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--json", action="store_true")
     parser.add_argument("--plot", help="write the learning curves to this PNG")
     parser.add_argument("--workers", type=int, default=2)
+    parser.add_argument("--throughput", action="store_true", help="figure 5 only")
+    parser.add_argument("--runs", type=int, default=5, help="throughput runs per contender")
     args = parser.parse_args(argv)
+    if args.throughput:
+        figure5 = throughput_figure(args.runs, 5_000 if args.quick else 20_000)
+        if args.json:
+            print(json.dumps({"figure5": figure5, "machine": _machine()}))
+        else:
+            _print_throughput(figure5, args.runs)
+        return 0
     seeds = 3 if args.quick else args.seeds
     contenders = CONTENDERS
     if args.quick:
@@ -84,17 +115,11 @@ def main(argv: list[str] | None = None) -> int:
     figure1 = {
         label: Summary(contenders[label], runs[label], optimum).to_json() for label in contenders
     }
-    rates: dict[str, list[float]] = {"flat": [], "maxq": []}
-    for _ in range(5):
-        for method in rates:
-            rates[method].append(throughput(method, 5_000 if args.quick else 20_000))
-    figure5 = {
-        m: {"median_steps_per_second": statistics.median(r), "runs": r} for m, r in rates.items()
-    }
+    figure5 = throughput_figure(args.runs, 5_000 if args.quick else 20_000)
     flat_half = figure1["flat"]["steps_to_within_0.5"]
     maxq_half = figure1["maxq"]["steps_to_within_0.5"]
     report = {
-        "machine": {"python": sys.version.split()[0], "platform": platform.platform()},
+        "machine": _machine(),
         "optimum": optimum,
         "seeds": seeds,
         "wall_seconds": wall,
@@ -121,9 +146,37 @@ def main(argv: list[str] | None = None) -> int:
             f"{_n(s['steps_to_within_0.1'])} {s['stored_values']:7.0f}"
         )
     print(f"maxq / flat steps to within 0.5: {report['maxq_over_flat_steps_to_0.5']}")
-    for method, r in figure5.items():
-        print(f"throughput {method}: {r['median_steps_per_second']:.0f} steps/s (median of 5)")
+    _print_throughput(figure5, args.runs)
     return 0
+
+
+def throughput_figure(runs: int, steps: int) -> dict[str, dict[str, Any]]:
+    """Figure 5: the raw environment, flat Q and MAXQ-Q, their runs interleaved."""
+    rates: dict[str, list[float]] = {"raw": [], "flat": [], "maxq": []}
+    for _ in range(runs):
+        for method in rates:
+            rates[method].append(throughput(method, steps))
+    raw = statistics.median(rates["raw"])
+    return {
+        m: {
+            "median_steps_per_second": statistics.median(r),
+            "of_raw": statistics.median(r) / raw,
+            "runs": r,
+        }
+        for m, r in rates.items()
+    }
+
+
+def _print_throughput(figure5: dict[str, dict[str, Any]], runs: int) -> None:
+    for method, r in figure5.items():
+        print(
+            f"throughput {method}: {r['median_steps_per_second']:.0f} steps/s "
+            f"(median of {runs}), {r['of_raw']:.2f} of raw env.step"
+        )
+
+
+def _machine() -> dict[str, str]:
+    return {"python": sys.version.split()[0], "platform": platform.platform()}
 
 
 def _n(value: float | None) -> str:
