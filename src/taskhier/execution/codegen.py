@@ -16,7 +16,9 @@ that `failures.locate` can name the instance and the stage of a failure.
 
 from __future__ import annotations
 
+import functools
 from collections.abc import Callable, Iterable, Mapping
+from types import CodeType
 from typing import TYPE_CHECKING, Any
 
 from taskhier.core.actions import Action, Concurrent, Invoke, Null, Primitive, Scheme, Sequential
@@ -68,9 +70,16 @@ class Source:
         text = "\n".join(self.lines) + "\n"
         env[STAGES] = self.stages
         env[SOURCE] = text
-        exec(compile(text, filename, "exec"), env)
+        exec(_compiled(text, filename), env)
         function: Callable[[], int] = env[name]
         return function
+
+
+@functools.lru_cache(maxsize=8192)
+def _compiled(text: str, filename: str) -> CodeType:
+    """Compiled source, shared by every instance that generates the same text (one robot's
+    hierarchy in 600 engines): one copy of the bytecode, and one compilation."""
+    return compile(text, filename, "exec")
 
 
 def generated_source(function: Callable[..., Any]) -> str:

@@ -7,7 +7,9 @@ once per instance, so the per-tick cost has no loops over inputs and no lists.
 
 from __future__ import annotations
 
+import functools
 from collections.abc import Callable
+from types import CodeType
 from typing import TYPE_CHECKING, Any
 
 from taskhier.core.errors import ExecutionError
@@ -79,9 +81,15 @@ def compile_sense(inst: Instance) -> Callable[[], None]:
             "    raise",
         ]
     source = "def sense():\n" + "\n".join("    " + line for line in body) + "\n"
-    exec(compile(source, f"{SENSE_FILE}{inst.path}>", "exec"), env)
+    exec(_compiled(source, f"{SENSE_FILE}{inst.path}>"), env)
     function: Callable[[], None] = env["sense"]
     return function
+
+
+@functools.lru_cache(maxsize=8192)
+def _compiled(source: str, filename: str) -> CodeType:
+    """Compiled source, shared by the instances of every engine that generate the same text."""
+    return compile(source, filename, "exec")
 
 
 def read_argument(inst: Instance, name: str) -> Any:
