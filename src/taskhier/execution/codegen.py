@@ -16,15 +16,17 @@ that `failures.locate` can name the instance and the stage of a failure.
 
 from __future__ import annotations
 
-import functools
 from collections.abc import Callable, Iterable, Mapping
-from types import CodeType
 from typing import TYPE_CHECKING, Any
 
 from taskhier.core.actions import Action, Concurrent, Invoke, Null, Primitive, Scheme, Sequential
-from taskhier.core.hierarchy import ARGUMENT
 from taskhier.core.module import InstancePolicy
-from taskhier.execution.compile import missing_sensor, read_argument
+from taskhier.execution.compile import (
+    GENERATED,
+    SOURCE,
+    Source,
+    sense_lines,
+)
 from taskhier.execution.instance import ACTIVE, EXITED, STARTED
 from taskhier.execution.plans import (
     ConcurrentPlan,
@@ -37,49 +39,6 @@ from taskhier.execution.plans import (
 if TYPE_CHECKING:
     from taskhier.execution.engine import Engine
     from taskhier.execution.instance import Instance
-
-#: How the file name of every generated function starts (`failures` looks for it).
-GENERATED = "<taskhier "
-STAGES = "__stages__"
-#: The global holding a generated function's source text: `generated_source(function)`.
-SOURCE = "__source__"
-
-
-class Source:
-    """Lines of one generated function, with the stage of the user's code on each line."""
-
-    def __init__(self, header: str) -> None:
-        self.lines = [header]
-        self.stages: dict[int, str] = {}
-        self.depth = 1
-
-    def add(self, text: str, stage: str | None = None) -> None:
-        self.lines.append("    " * self.depth + text)
-        if stage is not None:
-            self.stages[len(self.lines)] = stage
-
-    def block(self, text: str) -> None:
-        """A line that opens an indented block (``if …:``); `end()` closes it."""
-        self.add(text)
-        self.depth += 1
-
-    def end(self) -> None:
-        self.depth -= 1
-
-    def build(self, name: str, filename: str, env: dict[str, Any]) -> Callable[[], int]:
-        text = "\n".join(self.lines) + "\n"
-        env[STAGES] = self.stages
-        env[SOURCE] = text
-        exec(_compiled(text, filename), env)
-        function: Callable[[], int] = env[name]
-        return function
-
-
-@functools.lru_cache(maxsize=8192)
-def _compiled(text: str, filename: str) -> CodeType:
-    """Compiled source, shared by every instance that generates the same text (one robot's
-    hierarchy in 600 engines): one copy of the bytecode, and one compilation."""
-    return compile(text, filename, "exec")
 
 
 def generated_source(function: Callable[..., Any]) -> str:
@@ -454,65 +413,10 @@ def _free_test(inst: Instance, engine: Engine) -> str:
 def _sense_lines(
     src: Source, env: dict[str, Any], inst: Instance, may_exit: bool, needs_state: bool
 ) -> None:
-    """Sensing inlined (the same as `compile.compile_sense`), leaving the state in
-    ``state`` when the rest of the function needs it."""
+    """Sensing inlined (the lines of `compile.compile_sense`) unless already sensed this tick,
+    leaving the state in ``state`` when the rest of the function needs it."""
     src.block("if inst.sensed != tick:")
-    sensors = [
-        inst.prefix + s for s in inst.sources if isinstance(s, str) and not s.startswith(ARGUMENT)
-    ]
-    if sensors:
-        env["missing"] = missing_sensor
-        src.block("try:")
-    src.add("inst.sensed = tick")
-    if sensors:
-        src.add("sensors = engine.sensors")
-    values = []
-    for index, source in enumerate(inst.sources):
-        name = f"v{index}"
-        values.append(name)
-        if isinstance(source, str) and source.startswith(ARGUMENT):
-            env["argument"] = read_argument
-            src.add(f"{name} = argument(inst, {source[1:]!r})")
-        elif isinstance(source, str):
-            src.add(f"{name} = sensors[{inst.prefix + source!r}]", "sensors")
-        else:
-            env[f"src{index}"] = source
-            src.add(f"if src{index}.sensed != tick: src{index}.sense()")
-            src.add(f"{name} = src{index}.block")
-    if inst.observe is None:
-        if not values:
-            src.add("state = None")
-        elif len(values) == 1:
-            src.add(f"state = {values[0]}")
-        else:
-            src.add(f"state = ({', '.join(values)},)")
-    else:
-        env["observe"] = inst.observe
-        args = ", ".join(["inst.memory", *values] if inst.uses_memory else values)
-        src.add(f"state = observe({args})", "observe")
-    src.add("inst.state = state")
-    if inst.partition is None:
-        src.add("inst.block = state")
-    else:
-        env["partition"] = inst.partition
-        src.add("inst.block = partition(state)", "partition")
-    if may_exit:
-        src.block("for ex in inst.exits:")
-        src.add("if ex.test(state):", "exit")
-        src.depth += 1
-        src.add("inst.exit_found = ex")
-        src.add("break")
-        src.end()
-        src.end()
-        src.block("else:")
-        src.add("inst.exit_found = None")
-        src.end()
-    if sensors:
-        src.end()
-        src.block("except KeyError as error:")
-        src.add(f"missing(inst, {tuple(sensors)!r}, error)")
-        src.add("raise")
-        src.end()
+    sense_lines(src, env, inst, may_exit=may_exit)
     src.end()
     if needs_state:
         src.block("else:")

@@ -14,8 +14,7 @@ from types import CodeType, FrameType, FunctionType, TracebackType
 from typing import Any
 
 from taskhier.core.errors import ExecutionError, ModuleError, module_error
-from taskhier.execution.codegen import GENERATED, STAGES
-from taskhier.execution.compile import SENSE_FILE, read_argument
+from taskhier.execution.compile import GENERATED, STAGES, read_argument
 from taskhier.execution.instance import Instance
 from taskhier.execution.plans import PrimitivePlan, SequentialPlan
 
@@ -55,24 +54,10 @@ def _stage(frame: FrameType, line: int) -> Where | None:
     reader = _READERS.get(code)
     if reader is not None:
         return reader(frame.f_locals)
-    if code.co_filename.startswith(SENSE_FILE):
-        return _sensing(frame)
     if code.co_filename.startswith(GENERATED):
         stage = frame.f_globals[STAGES].get(line)
         return None if stage is None else (frame.f_globals["inst"], stage)
     return None
-
-
-def _sensing(frame: FrameType) -> Where:
-    """A generated `sense()`: reading inputs, then observe, partition, and the exit loop."""
-    values = frame.f_locals
-    inst: Instance = frame.f_globals["inst"]
-    if "ex" in values:
-        return inst, "exit"
-    if "state" in values:
-        return inst, "partition"
-    read = all(f"v{i}" in values for i in range(len(inst.sources)))
-    return inst, "observe" if read else "sensors"
 
 
 def _in_engine(frame: FrameType) -> bool:
