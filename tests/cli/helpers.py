@@ -106,12 +106,3 @@ def interrupt(
         time.sleep(0.1)
     assert not [p for p in children if _alive(p)], "a child process outlived the command"
     return done, children
-
-
-def lines_in(path: Path, at_least: int) -> Callable[[str], bool]:
-    """A condition for `interrupt`: `path` holds at least `at_least` complete lines."""
-
-    def ready(_: str) -> bool:
-        return path.exists() and path.read_text(encoding="utf-8").count("\n") >= at_least
-
-    return ready

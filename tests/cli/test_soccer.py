@@ -2,10 +2,11 @@
 
 import json
 import os
+from collections.abc import Callable
 from pathlib import Path
 
 from taskhier.domains.soccer.record import StateRow, read_record
-from tests.cli.helpers import INTERRUPTED, interrupt, lines_in, refused, taskhier
+from tests.cli.helpers import INTERRUPTED, interrupt, refused, taskhier
 
 TINY = ["--halves", "1", "--half-seconds", "2", "--ready-seconds", "1", "--set-seconds", "0.5"]
 
@@ -63,14 +64,19 @@ def test_a_tiny_match_writes_a_record_the_library_reads(tmp_path: Path) -> None:
     assert any(isinstance(r, StateRow) for r in rows)
 
 
+def states_in(record: Path, at_least: int) -> Callable[[str], bool]:
+    """A condition for `interrupt`: the match record holds `at_least` state rows."""
+
+    def ready(_: str) -> bool:
+        return record.exists() and record.read_text().count('"kind":"state"') >= at_least
+
+    return ready
+
+
 def test_ctrl_c_prints_the_score_so_far_and_keeps_the_record(tmp_path: Path) -> None:
     record = tmp_path / "match.jsonl"
     args = ["soccer", "--half-seconds", "600", "--ready-seconds", "1", "--set-seconds", "0.5"]
-
-    def three_states(_: str) -> bool:
-        return record.exists() and record.read_text().count('"kind":"state"') >= 3
-
-    done, _ = interrupt(*args, "--record", str(record), when=three_states)
+    done, _ = interrupt(*args, "--record", str(record), when=states_in(record, 3))
     assert done.returncode == INTERRUPTED
     assert "interrupted" in done.stdout and "(Ctrl-C): so far" in done.stdout
     assert "score" in done.stdout and "realtime factor" in done.stdout
@@ -81,9 +87,10 @@ def test_ctrl_c_prints_the_score_so_far_and_keeps_the_record(tmp_path: Path) -> 
 def test_ctrl_c_with_one_process_per_robot_leaves_no_process(tmp_path: Path) -> None:
     record = tmp_path / "match.jsonl"
     args = ["soccer", "--processes", "--half-seconds", "600", "--ready-seconds", "1", "--json"]
-    done, children = interrupt(*args, "--record", str(record), when=lines_in(record, 4))
+    done, children = interrupt(*args, "--record", str(record), when=states_in(record, 2))
     assert done.returncode == INTERRUPTED
     assert len(children) >= 7, "six robots and the GameController were running"
     result = json.loads(done.stdout)
-    assert result["interrupted"] is True and result["simulated_seconds"] > 1
-    read_record(record)
+    last_state = read_record(record).states()[-1]
+    assert result["interrupted"] is True
+    assert result["simulated_seconds"] >= last_state.t > 1, "the score covers what was recorded"
