@@ -23,7 +23,9 @@ from taskhier import (
     StepClock,
     TraceWriter,
 )
+from taskhier.domains.fourroom.hierarchy import build_house
 from taskhier.domains.fourroom.run import run_episode
+from tests.execution.test_codegen import noisy, zoo
 
 
 def test_a_missing_sensor_names_the_reader() -> None:
@@ -214,3 +216,151 @@ def test_checking_sensors_works_for_any_mapping() -> None:
     assert engine.tick(MappingProxyType({"sonar": 1.0, "left.speed": 0.5})) == {"left.motor": 0.5}
     with pytest.raises(ExecutionError, match="missing 'sonar'"):
         engine.tick(MappingProxyType({"left.speed": 0.5}))
+
+
+# --------------------------------------------------------------------------- listeners
+def test_listeners_run_after_each_tick_in_the_order_attached() -> None:
+    engine = Engine(sonar_robot())
+    heard: list[tuple[str, int, dict[str, Any]]] = []
+    engine.add_listener(lambda e: heard.append(("first", e.tick_no, dict(e.command))))
+    engine.add_listener(lambda e: heard.append(("second", e.tick_no, dict(e.command))))
+    engine.tick({"sonar": 1.0, "left.speed": 0.5})
+    engine.tick({"sonar": 1.0, "left.speed": 0.7})
+    assert heard == [
+        ("first", 1, {"left.motor": 0.5}),
+        ("second", 1, {"left.motor": 0.5}),
+        ("first", 2, {"left.motor": 0.7}),
+        ("second", 2, {"left.motor": 0.7}),
+    ]
+
+
+def test_a_detached_listener_is_not_called_and_detaching_twice_is_harmless() -> None:
+    engine = Engine(sonar_robot(), check_sensors=True)
+    heard: list[str] = []
+
+    def note(name: str) -> Any:
+        return lambda e: heard.append(name)
+
+    detach_a = engine.add_listener(note("a"))
+    detach_b = engine.add_listener(note("b"))
+    engine.add_listener(note("a2"))
+    sensors = {"sonar": 1.0, "left.speed": 0.5}
+    engine.tick(sensors)
+    detach_a()
+    detach_a()
+    engine.tick(sensors)
+    assert heard == ["a", "b", "a2", "b", "a2"]
+    detach_b()
+    engine.add_listener(note("c"))
+    engine.tick(sensors)
+    assert heard[-2:] == ["a2", "c"]
+
+
+def test_without_listeners_the_tick_is_the_plain_method_again() -> None:
+    engine = Engine(sonar_robot())
+    detach = engine.add_listener(lambda e: None)
+    assert "tick" in vars(engine)
+    detach()
+    assert "tick" not in vars(engine), "no listener: no wrapper in front of Engine.tick"
+    checked = Engine(sonar_robot(), check_sensors=True)
+    checked.add_listener(lambda e: None)()
+    with pytest.raises(ExecutionError, match="missing 'sonar'"):
+        checked.tick({"left.speed": 0.5})
+
+
+def test_listeners_check_sensors_too_and_are_not_called_after_a_failed_tick() -> None:
+    engine = Engine(sonar_robot(), check_sensors=True)
+    heard: list[int] = []
+    engine.add_listener(lambda e: heard.append(e.tick_no))
+    with pytest.raises(ExecutionError, match="missing 'sonar'"):
+        engine.tick({"left.speed": 0.5})
+    root = Module("Root", inputs=("n",), observe=lambda n: 1 / n, actions=(NULL,))
+    failing = Engine(Hierarchy(root, sensors=["n"]))
+    failing.add_listener(lambda e: heard.append(e.tick_no))
+    failing.tick({"n": 1})
+    with pytest.raises(ZeroDivisionError):
+        failing.tick({"n": 0})
+    assert heard == [1]
+
+
+def test_a_listener_does_not_change_the_commands_of_a_run() -> None:
+    cells = [{"x": x, "y": y} for x in range(10) for y in range(10)]
+    plain = Engine(build_house())
+    listened = Engine(build_house(), check_sensors=True)
+    seen: list[dict[str, Any]] = []
+    listened.add_listener(lambda e: seen.append(dict(e.command)))
+    for cell in cells * 2:
+        assert listened.tick(cell) == plain.tick(cell)
+        assert listened.done == plain.done
+        if plain.done:  # the house's goal cell
+            plain.reset()
+            listened.reset()
+    assert len(seen) == 200 and seen[-1] == plain.command
+
+
+def test_a_failing_listener_is_named_and_the_tick_stands() -> None:
+    engine = Engine(sonar_robot(), trace=True)
+    later: list[int] = []
+
+    def broken(e: Engine) -> None:
+        raise ValueError("monitor gone")
+
+    engine.add_listener(broken)
+    engine.add_listener(lambda e: later.append(e.tick_no))
+    with pytest.raises(ExecutionError, match=r"tick 1: listener '.*broken' raised ValueError: mon"):
+        engine.tick({"sonar": 1.0, "left.speed": 0.5})
+    try:
+        engine.tick({"sonar": 1.0, "left.speed": 0.25})
+    except ExecutionError as error:
+        assert isinstance(error.__cause__, ValueError)
+    assert engine.command == {"left.motor": 0.25} and engine.record().tick == 2
+    assert engine.instance("Avoid/Left").state == 0.25
+    assert later == [], "a listener after the failing one is not called"
+
+
+def test_add_listener_needs_a_callable() -> None:
+    with pytest.raises(TypeError, match="add_listener needs a callable, got 3"):
+        Engine(sonar_robot()).add_listener(3)  # type: ignore[arg-type]
+
+
+# --------------------------------------------------------------------------- tracing on and off
+def outcome(engine: Engine, sensors: dict[str, Any]) -> Any:
+    """A tick's command, or its error's message (the engine then starts over)."""
+    try:
+        return engine.tick(dict(sensors))
+    except ExecutionError as error:
+        engine.reset()
+        return str(error)
+
+
+@pytest.mark.parametrize("mode", ["polling", "hierarchical"])
+def test_tracing_switched_on_mid_run_records_what_tracing_from_the_start_does(mode: str) -> None:
+    ticks = noisy(5, 150, mode=[0, 0, 1, 1, 2, 2, 3, 3, 4, 5, 6, 99])
+    always = Engine(zoo(), trace=True, mode=mode)
+    switched = Engine(zoo(), mode=mode)
+    records: list[dict[str, Any]] = []
+    switched.add_listener(lambda e: records.append(e.record().to_json()) if e.tracing else None)
+    compared = 0
+    for number, sensors in enumerate(ticks, 1):
+        if number in (40, 100):
+            switched.set_tracing(True)
+        if number == 80:
+            switched.set_tracing(False)
+            with pytest.raises(ExecutionError, match="set_tracing"):
+                switched.record()
+        got = outcome(switched, sensors)
+        assert got == outcome(always, sensors), f"tick {number}"
+        if records:
+            assert records.pop() == always.record().to_json(), f"tick {number}"
+            compared += 1
+    assert compared > 60, "most ticks with tracing on were compared"
+
+
+def test_record_right_after_switching_tracing_on_says_no_tick_has_run() -> None:
+    engine = Engine(sonar_robot())
+    engine.tick({"sonar": 1.0, "left.speed": 0.5})
+    engine.set_tracing(True)
+    with pytest.raises(ExecutionError, match="no tick has run since tracing was switched on"):
+        engine.record()
+    engine.tick({"sonar": 1.0, "left.speed": 0.5})
+    assert [n.path for n in engine.record().nodes] == ["Avoid", "Avoid/Left"]

@@ -46,14 +46,53 @@ def generated_source(function: Callable[..., Any]) -> str:
     return str(function.__globals__[SOURCE])
 
 
-def compile_engine(engine: Engine) -> None:
-    """Replace every instance's `run` and its leaf plans' `go` by generated functions."""
-    facts = Facts(engine.root)
-    for inst in reversed(engine.root.walk()):  # children first: parents call their functions
-        checked = inst in facts.checked
-        for plan in inst.plans.values():
-            _compile_plan(plan, checked)
-        inst.run = compile_run(inst, engine, facts, checked)
+Built = tuple[list[tuple["Instance", Callable[[], int]]], dict[Plan, Callable[[], int]]]
+
+
+class Variants:
+    """An engine's generated functions, untraced and traced, each set built when first used.
+
+    A parent's function calls its children's functions directly, so switching tracing means
+    swapping every instance's `run` and every plan's `go` together (`use`)."""
+
+    def __init__(self, engine: Engine) -> None:
+        self.engine = engine
+        self.facts = Facts(engine.root)
+        self._built: dict[bool, Built] = {}
+
+    def use(self, traced: bool) -> None:
+        """Install the traced or untraced functions (generating them the first time)."""
+        built = self._built.get(traced)
+        if built is None:
+            self._built[traced] = self._build(traced)
+            return
+        runs, goes = built
+        for inst, run in runs:
+            inst.run = run
+            for plan in inst.plans.values():  # a goal's plan made since steps itself
+                plan.go = goes.get(plan, plan.step)
+
+    def _build(self, traced: bool) -> Built:
+        facts, engine = self.facts, self.engine
+        runs: list[tuple[Instance, Callable[[], int]]] = []
+        goes: dict[Plan, Callable[[], int]] = {}
+        for inst in reversed(engine.root.walk()):  # children first: parents call them
+            checked = inst in facts.checked
+            for plan in inst.plans.values():
+                plan.go = plan.step
+                _compile_plan(plan, checked)
+                goes[plan] = plan.go
+            inst.run = compile_run(inst, engine, facts, checked, traced)
+            runs.append((inst, inst.run))
+        return runs, goes
+
+
+def compile_engine(engine: Engine) -> Variants:
+    """Replace every instance's `run` and its leaf plans' `go` by generated functions (traced
+    as the engine is); the variants returned switch tracing later."""
+    variants = Variants(engine)
+    variants.use(engine.tracing)
+    return variants
 
 
 # ----------------------------------------------------------------------- facts
@@ -282,9 +321,10 @@ def concurrent_end(plan: ConcurrentPlan, outcomes: tuple[int, ...]) -> int:
 
 
 # ----------------------------------------------------------------------- instances
-def compile_run(inst: Instance, engine: Engine, facts: Facts, checked: bool) -> Callable[[], int]:
+def compile_run(
+    inst: Instance, engine: Engine, facts: Facts, checked: bool, traced: bool
+) -> Callable[[], int]:
     """The generated `run()` of one instance: the same tick as `Instance.interpret`."""
-    traced = engine.tracing
     module = inst.module
     policy = module.policy
     may_exit = facts.may_exit(inst)

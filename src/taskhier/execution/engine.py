@@ -13,7 +13,7 @@ from taskhier.core.actions import Action, Concurrent, Invoke, Primitive
 from taskhier.core.errors import ExecutionError
 from taskhier.core.hierarchy import ARGUMENT, Hierarchy
 from taskhier.execution.clock import Clock, StepClock
-from taskhier.execution.codegen import compile_engine
+from taskhier.execution.codegen import Variants, compile_engine
 from taskhier.execution.failures import explain
 from taskhier.execution.instance import EXITED, INTERRUPTED, Instance
 from taskhier.execution.plans import RUNNING, Plan
@@ -78,8 +78,7 @@ class Engine:
         self._root_call = Invoke(hierarchy.root)
         self._by_path = {inst.path: inst for inst in self.root.walk()}
         self.compiled = Engine.compiled_by_default if compiled is None else bool(compiled)
-        if self.compiled:
-            compile_engine(self)
+        self._variants: Variants | None = compile_engine(self) if self.compiled else None
         self.tick_no = 0
         self.time = 0.0
         self.interruptions = 0
@@ -89,9 +88,9 @@ class Engine:
         """Every sensor key some instance reads, with scopes applied (``P2.ball_distance``)."""
         self._known = keys | hierarchy.sensors
         self._finite = strict
-        if check_sensors:
-            # An instance attribute in front of the method: ticks check at no cost when off.
-            self.tick = self._checked_tick  # type: ignore[method-assign]
+        self.check_sensors = bool(check_sensors)
+        self._listeners: tuple[tuple[object, Callable[[Engine], None]], ...] = ()
+        self._bind_tick()
 
     # ----------------------------------------------------------------- running
     def tick(self, sensors: Mapping[str, Any]) -> dict[str, Any]:
@@ -123,6 +122,68 @@ class Engine:
     def _checked_tick(self, sensors: Mapping[str, Any]) -> dict[str, Any]:
         self.validate_sensors(sensors)
         return Engine.tick(self, sensors)
+
+    def _listened_tick(self, sensors: Mapping[str, Any]) -> dict[str, Any]:
+        if self.check_sensors:
+            self.validate_sensors(sensors)
+        command = Engine.tick(self, sensors)
+        for _, listener in self._listeners:
+            try:
+                listener(self)
+            except Exception as error:
+                raise ExecutionError(
+                    f"tick {self.tick_no}: listener {_named(listener)} raised "
+                    f"{type(error).__name__}: {error} (the tick's command stands: "
+                    "engine.command)"
+                ) from error
+        return command
+
+    def _bind_tick(self) -> None:
+        """Put the variant of `tick` this engine needs in front of the method (an instance
+        attribute): checking sensors and notifying listeners cost nothing when off."""
+        if self._listeners:
+            self.tick = self._listened_tick  # type: ignore[method-assign]
+        elif self.check_sensors:
+            self.tick = self._checked_tick  # type: ignore[method-assign]
+        else:
+            vars(self).pop("tick", None)
+
+    def add_listener(self, listener: Callable[[Engine], None]) -> Callable[[], None]:
+        """Call `listener(engine)` after every tick from now on, once the tick's command is
+        final (not after a tick that raised); listeners run in the order they were added.
+
+        A listener that raises makes `tick()` raise an ExecutionError naming it (the tick
+        itself is complete: its command is `engine.command`, its tree `record()`). Returns a
+        function that detaches the listener (calling it again does nothing)."""
+        if not callable(listener):
+            raise TypeError(f"Engine.add_listener needs a callable, got {listener!r}")
+        token = object()  # the same function attached twice is two attachments
+        self._listeners = (*self._listeners, (token, listener))
+        self._bind_tick()
+
+        def detach() -> None:
+            kept = tuple(entry for entry in self._listeners if entry[0] is not token)
+            if len(kept) < len(self._listeners):
+                self._listeners = kept
+                self._bind_tick()
+
+        return detach
+
+    def set_tracing(self, on: bool) -> None:
+        """Switch tracing on or off between ticks: with it on, `record()` gives the tree of
+        every tick from the next one on (a compiled engine swaps in its traced functions)."""
+        on = bool(on)
+        if on == self.tracing:
+            return
+        if self._variants is not None:
+            self._variants.use(on)
+        if on:
+            # Untraced compiled runs leave `fresh` set: a tick ends with no instance fresh.
+            for inst in self._by_path.values():
+                inst.fresh = False
+        else:
+            self.raw = None
+        self.tracing = on
 
     def validate_sensors(self, sensors: Mapping[str, Any]) -> None:
         """Raise ExecutionError unless `sensors` has every key in `sensor_keys`, no key the
@@ -207,8 +268,17 @@ class Engine:
     def record(self) -> TickRecord:
         """The execution tree of the last tick (requires `trace=True`)."""
         if self.raw is None:
-            raise ExecutionError("tracing is off: build the Engine with trace=True")
+            if self.tracing:
+                raise ExecutionError("no tick has run since tracing was switched on")
+            raise ExecutionError(
+                "tracing is off: build the Engine with trace=True or call set_tracing(True)"
+            )
         return TickRecord.deferred(self.tick_no, self.time, self.raw, dict(self.command), _nodes)
+
+
+def _named(listener: Callable[[Engine], None]) -> str:
+    name = getattr(listener, "__qualname__", None)
+    return repr(listener) if name is None else repr(name)
 
 
 def _nodes(raw: list[RawNode | None], command: dict[str, Any]) -> tuple[NodeRecord, ...]:
