@@ -95,3 +95,57 @@ def test_it_is_registered_with_gymnasium() -> None:
     obs, info = env.reset(seed=4, options={"start": (3, 3)})
     assert list(obs) == [3, 3] and info["room"] == 0
     env.close()
+
+
+def _robot_cells(image: np.ndarray, cell: int = 32) -> list[tuple[int, int]]:
+    """The cells (x, y up, with a one-cell margin) whose centre pixel is the robot's colour."""
+    from taskhier.domains.fourroom.env import ROBOT_COLOUR, SIZE
+
+    found = []
+    for row in range(image.shape[0] // cell):
+        for column in range(image.shape[1] // cell):
+            pixel = image[row * cell + cell // 2, column * cell + cell // 2]
+            if tuple(int(v) for v in pixel) == ROBOT_COLOUR:
+                found.append((column - 1, SIZE - row))
+    return found
+
+
+def test_rgb_array_draws_the_robot_in_its_cell_and_above_the_exit_once_out() -> None:
+    env = FourRoomEnv(render_mode="rgb_array")
+    env.reset(options={"start": (7, 3)})
+    image = env.render()
+    assert isinstance(image, np.ndarray) and image.dtype == np.uint8
+    assert image.shape == (12 * 32, 12 * 32, 3)
+    assert _robot_cells(image) == [(7, 3)]
+    env.reset(options={"start": (2, 9)})
+    env.step(env.encode({"y": 1}))
+    out = env.render()
+    assert isinstance(out, np.ndarray) and _robot_cells(out) == [(2, 10)]
+
+
+def test_rgb_array_walls_leave_the_doorways_open() -> None:
+    from taskhier.domains.grid_picture import WALL
+
+    env = FourRoomEnv(render_mode="rgb_array")
+    env.reset(options={"start": (0, 0)})
+    image = env.render()
+    assert isinstance(image, np.ndarray)
+    wall_x = 32 + 5 * 32  # the inner vertical wall, at x = 5 between the rooms
+    door_row = 32 + (10 - 2) * 32 - 16  # the middle of cell row y = 2 (a doorway)
+    wall_row = 32 + (10 - 1) * 32 - 16  # the middle of cell row y = 1 (a wall)
+    assert tuple(image[wall_row, wall_x]) == WALL
+    assert tuple(image[door_row, wall_x]) != WALL
+
+
+def test_rgb_array_passes_gymnasiums_render_checks() -> None:
+    import gymnasium
+
+    from taskhier.domains.fourroom import ENV_ID
+
+    assert FourRoomEnv.metadata["render_modes"] == ["ansi", "rgb_array"]
+    assert FourRoomEnv.metadata["render_fps"] > 0
+    env = gymnasium.make(ENV_ID, render_mode="rgb_array")
+    check_env(env.unwrapped)
+    env.close()
+    with pytest.raises(ValueError, match="'rgb_array'"):
+        FourRoomEnv(render_mode="human")

@@ -7,6 +7,7 @@ with doorways at x = 2 and x = 7. The only way out of the house is moving up fro
 The robot has two effectors moved in the same step: `x` (−1 left, 0 none, +1 right) and `y`
 (−1 down, 0 none, +1 up). The x move is applied first, then the y move; walls block each.
 The Gymnasium action is MultiDiscrete([3, 3]) holding delta + 1 for x and y.
+Render modes: "ansi" (text) and "rgb_array" (a picture of the house and the robot).
 """
 
 from __future__ import annotations
@@ -16,12 +17,19 @@ from typing import Any, SupportsFloat
 import gymnasium as gym
 import numpy as np
 from gymnasium import spaces
+from numpy.typing import NDArray
+
+from taskhier.domains import grid_picture
 
 SIZE = 10
 ROOM = 5
 VERTICAL_DOORS = frozenset({2, 7})
 HORIZONTAL_DOORS = frozenset({2, 7})
 EXIT_CELL = (2, 9)
+#: The reward of every step, the last (leaving) one included.
+STEP_REWARD = -1.0
+#: The robot's colour in pictures.
+ROBOT_COLOUR = (214, 72, 48)
 
 Cell = tuple[int, int]
 
@@ -50,6 +58,13 @@ def blocked_y(x: int, y: int, dy: int) -> bool:
     return crosses and x not in HORIZONTAL_DOORS
 
 
+def walls() -> tuple[grid_picture.Segment, ...]:
+    """The house's walls as segments on cell corners (the exit is a gap above (2, 9))."""
+    return grid_picture.walls_between(
+        SIZE, SIZE, lambda x, y: blocked_x(x, y, +1), lambda x, y: blocked_y(x, y, +1)
+    )
+
+
 def room_of(x: int, y: int) -> int:
     """Room number 0..3: 2 × (y block) + (x block); 2 is the upper-left room."""
     return 2 * (y // ROOM) + (x // ROOM)
@@ -63,7 +78,7 @@ class FourRoomEnv(gym.Env[np.ndarray, np.ndarray]):
     truncates an episode. Reset options: ``{"start": (x, y)}``.
     """
 
-    metadata = {"render_modes": ["ansi"]}  # noqa: RUF012 (Gymnasium declares it so)
+    metadata = {"render_modes": ["ansi", "rgb_array"], "render_fps": 4}  # noqa: RUF012
 
     def __init__(
         self,
@@ -75,8 +90,10 @@ class FourRoomEnv(gym.Env[np.ndarray, np.ndarray]):
             raise ValueError(f"perturb must be a probability in [0, 1], got {perturb}")
         if max_steps < 1:
             raise ValueError(f"max_steps must be at least 1, got {max_steps}")
-        if render_mode not in (None, "ansi"):
-            raise ValueError(f"render_mode must be None or 'ansi', got {render_mode!r}")
+        if render_mode is not None and render_mode not in self.metadata["render_modes"]:
+            raise ValueError(
+                f"render_mode must be None, 'ansi' or 'rgb_array', got {render_mode!r}"
+            )
         self.perturb = perturb
         self.max_steps = max_steps
         self.render_mode = render_mode
@@ -121,12 +138,12 @@ class FourRoomEnv(gym.Env[np.ndarray, np.ndarray]):
         if y == SIZE:
             self.escaped = True
             self.position = (x, y)
-            return self._observation(), -1.0, True, False, self._info()
+            return self._observation(), STEP_REWARD, True, False, self._info()
         self.position = (x, y)
         if self.perturb and self.np_random.random() < self.perturb:
             self.teleport(tuple(int(v) for v in self.np_random.integers(0, SIZE, size=2)))
         truncated = self.steps >= self.max_steps
-        return self._observation(), -1.0, False, truncated, self._info()
+        return self._observation(), STEP_REWARD, False, truncated, self._info()
 
     def teleport(self, cell: tuple[int, ...]) -> None:
         """Move the robot to a cell at once (a perturbation outside the transition model)."""
@@ -145,7 +162,12 @@ class FourRoomEnv(gym.Env[np.ndarray, np.ndarray]):
         """A joint command keyed by effector (`x`, `y` in −1..1) as a Gymnasium action."""
         return np.array([command.get("x", 0) + 1, command.get("y", 0) + 1], dtype=np.int64)
 
-    def render(self) -> str | None:
+    def render(self) -> str | NDArray[np.uint8] | None:
+        """The house as text ("ansi") or as an RGB picture [H, W, 3] ("rgb_array"), with
+        the robot drawn above the exit once it has left."""
+        if self.render_mode == "rgb_array":
+            robot = grid_picture.Mark(self.position, ROBOT_COLOUR)
+            return grid_picture.draw(SIZE, SIZE, walls(), [robot], y_up=True)
         if self.render_mode != "ansi":
             return None
         rows = []
