@@ -1,5 +1,6 @@
 """`taskhier fourroom` as a subprocess: refusals with the option named."""
 
+import json
 from pathlib import Path
 
 from tests.cli.helpers import refused, taskhier
@@ -31,3 +32,18 @@ def test_a_trace_path_is_checked_before_the_run(tmp_path: Path) -> None:
         "fourroom", "--start", "9", "0", "--quiet", "--trace", str(tmp_path / "r.jsonl")
     )
     assert done.returncode == 0 and (tmp_path / "r.jsonl").stat().st_size > 0
+
+
+def test_record_writes_an_episode_record_of_the_run(tmp_path: Path) -> None:
+    from taskhier.domains.episode_record import read_episode
+
+    refused("fourroom", "--record", str(tmp_path / "run.json"), says="cannot write a '.json'")
+    record = tmp_path / "run.jsonl"
+    done = taskhier("fourroom", "--start", "8", "0", "--json", "--record", str(record))
+    assert done.returncode == 0, done.stderr
+    summary = json.loads(done.stdout)
+    episode = read_episode(record)
+    assert [list(s.cell) for s in episode.steps] == summary["path"]
+    assert episode.header.settings["seed"] == 0 and episode.header.domain == "fourroom"
+    assert episode.total_reward == -summary["steps"]
+    assert all(s.tree is not None for s in episode.steps[:-1])

@@ -85,6 +85,13 @@ def add(commands: Any) -> None:
         help="record every tick's execution tree to FILE.jsonl (for `taskhier show`)",
     )
     four.add_argument(
+        "--record",
+        type=Path,
+        metavar="FILE.jsonl",
+        help="record the episode (cells, actions, rewards, trees) to FILE.jsonl, for "
+        "`taskhier replay FILE.jsonl -o FILE.html`",
+    )
+    four.add_argument(
         "--json", action="store_true", help="print one JSON object with the result instead of text"
     )
     four.set_defaults(handler=run)
@@ -113,10 +120,12 @@ def run(args: argparse.Namespace) -> int:
     every = args.every or 1
     teleports = _teleports(args)
     check_output(args.trace, "--trace", JSON_LINES)
+    check_output(args.record, "--record", JSON_LINES)
 
     from rich.console import Console
     from rich.table import Table
 
+    from taskhier.domains.episode_play import FourroomRows
     from taskhier.domains.fourroom.env import FourRoomEnv
     from taskhier.domains.fourroom.run import run_episode
     from taskhier.execution.trace import TickRecord, TraceWriter
@@ -126,11 +135,14 @@ def run(args: argparse.Namespace) -> int:
     printing = not (args.quiet or args.json)
 
     writer: TraceWriter | None = TraceWriter(args.trace) if args.trace else None
+    rows = FourroomRows() if args.record else None
     with writer if writer is not None else contextlib.nullcontext():
 
         def on_tick(record: TickRecord, env: FourRoomEnv) -> None:
             if writer is not None:
                 writer.write(record)
+            if rows is not None:
+                rows.on_tick(record, env)
             if printing and (record.tick - 1) % every == 0:
                 console.print(f"[dim]robot at {env.position}[/dim]")
                 print_tick(record, console)
@@ -143,13 +155,17 @@ def run(args: argparse.Namespace) -> int:
             seed=args.seed,
             max_steps=args.max_steps,
             teleports=teleports,
-            on_tick=on_tick if (writer is not None or printing) else None,
+            on_tick=on_tick if (writer is not None or rows is not None or printing) else None,
         )
+    if rows is not None:
+        _write_record(args, rows.finish(result.path[-1]))
     if args.json:
         data = result.to_json()
         data.update(seed=args.seed, perturb=args.perturb)
         if args.trace:
             data["trace"] = str(args.trace)
+        if args.record:
+            data["record"] = str(args.record)
         print(json.dumps(data))
         return 0
     table = Table(title="four-room house", show_header=False)
@@ -171,5 +187,24 @@ def run(args: argparse.Namespace) -> int:
         )
     if args.trace:
         table.add_row("trace", str(args.trace))
+    if args.record:
+        table.add_row("record", str(args.record))
     console.print(table)
     return 0
+
+
+def _write_record(args: argparse.Namespace, steps: list[Any]) -> None:
+    """Write the episode record of this run, its settings in the header."""
+    from taskhier.domains.episode_play import header
+    from taskhier.domains.episode_record import write_episode
+
+    settings = {
+        "mode": args.mode,
+        "scheme": args.scheme,
+        "perturb": args.perturb,
+        "seed": args.seed,
+        "max_steps": args.max_steps,
+        "teleports": [list(t) for t in args.teleport],
+    }
+    policy = {"kind": "hand-coded", "hierarchy": "House → X ⊗ Y"}
+    write_episode(args.record, header("fourroom", "house", policy, settings), steps)
