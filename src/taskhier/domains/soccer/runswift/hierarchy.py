@@ -32,7 +32,7 @@ from typing import Final
 
 from taskhier.core.actions import Action, Concurrent, Invoke
 from taskhier.core.hierarchy import Hierarchy
-from taskhier.core.module import Module
+from taskhier.core.module import InstancePolicy, Module
 from taskhier.domains.soccer.runswift.body import body_module
 from taskhier.domains.soccer.runswift.gait import WALK_REQUEST_SENSOR
 from taskhier.domains.soccer.runswift.getup import getup_module
@@ -60,13 +60,15 @@ def build_hierarchy(
     team_number: int = 0,
     attack_guess: float = 1.0,
     seed: int = 0,
+    striker_policy: InstancePolicy | None = None,
 ) -> Hierarchy:
     """The team's task-hierarchy: a game controller over one scoped player per robot.
 
     ``thresholds`` are Algorithm 1's T1 and T2 (m); zeros remove its hysteresis. T2 may not
     exceed T1: a striker and a supporter would then both end through their goals. The robots
     play for ``team_number``, attack along ``attack_guess`` (+1: towards +x) until their
-    first GameController packet says otherwise, and their filters draw from ``seed``."""
+    first GameController packet says otherwise, and their filters draw from ``seed``.
+    ``striker_policy`` replaces the Striker's hand-coded policy (a learned one)."""
     constants = thresholds or ROLE_CONSTANTS
     t1, t2 = constants.get("T1"), constants.get("T2")
     if t1 is None or t2 is None or t2 > t1:
@@ -80,7 +82,7 @@ def build_hierarchy(
     look_around = look_around_module()
     walk_to = walk_to_module(walk, own.pose, own.robots)
     body = body_module(walk, own)
-    striker = striker_module(walk, head_track, look_around, body, own, pick)
+    striker = striker_module(walk, head_track, look_around, body, own, pick, striker_policy)
     supporter = supporter_module(head_track, walk_to, own, pick)
     goalie = goalie_module(striker, head_track, walk_to, own)
     situation = situation_module(own)

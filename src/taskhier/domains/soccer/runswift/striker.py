@@ -18,7 +18,7 @@ from typing import Final, NamedTuple
 
 from taskhier.core.actions import Action, Concurrent, Invoke, Sequential
 from taskhier.core.exits import Exit
-from taskhier.core.module import Module
+from taskhier.core.module import InstancePolicy, Module
 from taskhier.domains.soccer.nao.approach import SEARCH_TURN
 from taskhier.domains.soccer.nao.kick_spot import kickable
 from taskhier.domains.soccer.nao.kinematics import Leg
@@ -74,9 +74,11 @@ def striker_module(
     body: Module,
     senses: Senses,
     algorithm_1: Algorithm1,
+    policy: InstancePolicy | None = None,
 ) -> Module:
     """``Striker`` with its ``Search``, ``Localise``, ``ApproachBall`` and kicks, over the
-    given walk, head and body modules and the robot's ``senses``."""
+    given walk, head and body modules and the robot's ``senses``; ``policy`` replaces the
+    hand-coded choice among them (e.g. a learned one, :mod:`taskhier.domains.soccer.learned`)."""
     ball, pose = senses.ball, senses.pose
     approach_ball = Module(
         "ApproachBall",
@@ -157,13 +159,17 @@ def striker_module(
         "search": Invoke(search),
         "approach": localise_and_approach,
     }
+
+    def hand_coded(s: StrikerState) -> Action:
+        return kicks[s.leg] if s.phase in KICKING else striker_actions[s.phase]
+
     return Module(
         "Striker",
         inputs=(ball, pose, senses.attack, "KickL", "KickR", senses.teammates),
         memory=_StrikerMemory,
         observe=striker_observe,
         actions=(*striker_actions.values(), *kicks.values()),
-        policy=lambda s: kicks[s.leg] if s.phase in KICKING else striker_actions[s.phase],
+        policy=hand_coded if policy is None else policy,
         exits=(Exit(lambda s: s.phase in ("kicked", "lost")),),
         on_start=striker_start,
         period=BEHAVIOUR_PERIOD,

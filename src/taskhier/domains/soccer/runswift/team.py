@@ -17,6 +17,7 @@ from __future__ import annotations
 import math
 from typing import Any
 
+from taskhier.core.module import InstancePolicy
 from taskhier.domains.soccer.comms import (
     BallReport,
     DeliveryModel,
@@ -54,7 +55,8 @@ class RunswiftRobot:
     ``mode`` is the engine's execution mode; ``thresholds`` Algorithm 1's T1 and T2;
     ``trace=True`` keeps each tick's execution tree (:meth:`tree`); ``seed`` its filters'.
     Its messages go out on ``transport`` (default: a :class:`~.comms.LockstepPort` with the
-    rate limit of ``comms``); :meth:`connect` gives it another.
+    rate limit of ``comms``); :meth:`connect` gives it another. ``striker_policy`` replaces
+    the Striker's hand-coded policy (a learned one, :mod:`taskhier.domains.soccer.learned`).
     """
 
     def __init__(
@@ -69,13 +71,19 @@ class RunswiftRobot:
         seed: int = 0,
         comms: DeliveryModel | None = None,
         transport: Transport | None = None,
+        striker_policy: InstancePolicy | None = None,
     ) -> None:
         self.team_number = team_number
         self.player = player
         self.prefix = f"P{player}."
         guess = 1.0 if math.cos(attack_direction) >= 0.0 else -1.0
         self.hierarchy = build_hierarchy(
-            (player,), thresholds=thresholds, team_number=team_number, attack_guess=guess, seed=seed
+            (player,),
+            thresholds=thresholds,
+            team_number=team_number,
+            attack_guess=guess,
+            seed=seed,
+            striker_policy=striker_policy,
         )
         self.clock = ManualClock()
         self.engine = Engine(self.hierarchy, mode=mode, trace=trace, clock=self.clock)
@@ -177,7 +185,8 @@ class RunswiftRobot:
 class RunswiftTeam:
     """The rUNSWift team of one side of a match, as a team factory (``match.TeamFactory``):
     each call makes one robot's :class:`RunswiftRobot` with these options and keeps it in
-    :attr:`robots` (by player number), so that a test or a benchmark can watch the team."""
+    :attr:`robots` (by player number), so that a test or a benchmark can watch the team;
+    ``striker_policy`` is every robot's Striker policy in place of the hand-coded one."""
 
     def __init__(
         self,
@@ -186,12 +195,14 @@ class RunswiftTeam:
         thresholds: dict[str, float] | None = None,
         trace: bool = False,
         seed: int = 0,
+        striker_policy: InstancePolicy | None = None,
     ) -> None:
         self.options: dict[str, Any] = {
             "mode": mode,
             "thresholds": thresholds,
             "trace": trace,
             "seed": seed,
+            "striker_policy": striker_policy,
         }
         self.team_number: int | None = None
         self.robots: dict[int, RunswiftRobot] = {}
