@@ -30,6 +30,9 @@ HIERARCHY_TEAMS = ("runswift2010",)
 #: Defaults of the options that apply with some teams or modes only.
 DEFAULT_MODE = "polling"
 DEFAULT_TRACE_EVERY = 10
+#: The record's default rate (Hz): `record.DEFAULT_RATE`, named here so that the parser
+#: need not load the simulator (a test keeps the two equal).
+DEFAULT_RECORD_RATE = 1.0
 #: The record is written line by line: it can be followed as it grows (tail -f), and what
 #: stands in it at Ctrl-C is whole lines.
 LINES = 1
@@ -128,7 +131,16 @@ def add(commands: Any) -> None:
         type=Path,
         metavar="FILE.jsonl",
         help="write the match record: a header naming its fields and units, then the state "
-        "every second and every event (see docs/soccer.md, `record.read_record`)",
+        "(robots, ball, game, and each runswift2010 robot's belief in-process) --record-rate "
+        "times a second and every event (see docs/soccer.md, `record.read_record`); "
+        "`taskhier replay FILE -o FILE.html` shows it in a browser",
+    )
+    soccer.add_argument(
+        "--record-rate",
+        type=number(maximum=100.0, above=0.0),
+        metavar="HZ",
+        help="with --record: state rows per simulated second, in (0, 100] (default: "
+        f"{DEFAULT_RECORD_RATE:g}, small files; 10 looks smooth in `taskhier replay`)",
     )
     soccer.add_argument(
         "--picture",
@@ -152,6 +164,7 @@ def _check(args: argparse.Namespace) -> None:
         "--picture",
     )
     refuse(args, args.trace is not None, "needs --trace FILE.jsonl", "--trace-every")
+    refuse(args, args.record is not None, "needs --record FILE.jsonl", "--record-rate")
     refuse(args, bool(hierarchies), "applies to a runswift2010 team only", "--mode", "--trace")
     check_output(args.record, "--record", JSON_LINES)
     check_output(args.trace, "--trace", JSON_LINES)
@@ -234,6 +247,8 @@ def _run_in_process(args: argparse.Namespace, rules: Any) -> int:
                         record=record,
                         on_tick=tick,
                         profile=args.world,
+                        record_rate=record_rate(args),
+                        teams=team_names(args),
                     )
                     score = result.score
                     bar.finish(score=f"A {score['A']} : {score['B']} B")
@@ -272,6 +287,8 @@ def _run_processes(args: argparse.Namespace, rules: Any) -> int:
                 record=record,
                 realtime=bool(args.realtime),
                 profile=args.world,
+                record_rate=record_rate(args),
+                teams=team_names(args),
             )
         except MatchInterrupted as stop:
             data = stop.result.to_json()
@@ -285,6 +302,17 @@ def _run_processes(args: argparse.Namespace, rules: Any) -> int:
     extra += udp_rows(outcome)
     _report(args, outcome.match, data, False, ", one process per robot", extra)
     return 0
+
+
+def record_rate(args: argparse.Namespace) -> float:
+    """The --record-rate given, or the default."""
+    rate: float | None = getattr(args, "record_rate", None)
+    return DEFAULT_RECORD_RATE if rate is None else rate
+
+
+def team_names(args: argparse.Namespace) -> dict[str, str]:
+    """The team names for the record's header."""
+    return {"A": args.team_a, "B": args.team_b}
 
 
 def message_rows(result: MatchResult) -> list[tuple[str, str]]:

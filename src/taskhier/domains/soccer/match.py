@@ -23,7 +23,7 @@ from taskhier.domains.soccer.comms import (
 )
 from taskhier.domains.soccer.gamecontroller.controller import MatchRules
 from taskhier.domains.soccer.gamecontroller.protocol import GameState
-from taskhier.domains.soccer.record import write_header, write_tick
+from taskhier.domains.soccer.record import DEFAULT_RATE, Belief, Beliefs, Recorder, belief_of
 from taskhier.domains.soccer.sim.interface import Controller, JointCommand, SensorFrame
 from taskhier.domains.soccer.sim.profile import WorldProfile
 from taskhier.domains.soccer.sim.world import World
@@ -117,15 +117,19 @@ def play_match(
     profile: str | WorldProfile = "realistic",
     comms: DeliveryModel | None = None,
     disturbances: Disturber | None = None,
+    record_rate: float = DEFAULT_RATE,
+    teams: Mapping[str, str] | None = None,
 ) -> MatchResult:
     """Play until the GameController says FINISHED; the referee restarts after half-time.
     ``profile`` is the world's (``"realistic"`` or ``"benign"``, see :mod:`.sim.profile`);
     ``comms`` the team wireless (default: the defaults of :class:`~.comms.DeliveryModel`,
     seeded with ``seed``); ``disturbances`` what disturbs the match (see `run_match`).
 
-    `record` receives the match record (see `taskhier.domains.soccer.record`): a header,
-    then the physical state once a simulated second and every event and state change.
-    Ctrl-C raises `MatchInterrupted` with the result so far.
+    `record` receives the match record (see `taskhier.domains.soccer.record`): a header
+    (naming the ``teams``, if given), then the physical state ``record_rate`` times a
+    simulated second with each robot's belief where its controller keeps one
+    (`record.belief_of`, read after the controllers' tick), and every event and state
+    change. Ctrl-C raises `MatchInterrupted` with the result so far.
     """
     model = comms if comms is not None else DeliveryModel(seed=seed)
     world = World(seed=seed, rules=rules, profile=profile)
@@ -141,8 +145,20 @@ def play_match(
     def decide(_: World, frames: Mapping[str, SensorFrame]) -> dict[str, JointCommand]:
         return {name: controllers[name].act(frame) for name, frame in frames.items()}
 
+    def beliefs() -> dict[str, Belief]:
+        held = {name: belief_of(controller) for name, controller in controllers.items()}
+        return {name: belief for name, belief in held.items() if belief is not None}
+
     return run_match(
-        world, decide, record=record, on_tick=on_tick, comms=model, disturbances=disturbances
+        world,
+        decide,
+        record=record,
+        on_tick=on_tick,
+        comms=model,
+        disturbances=disturbances,
+        record_rate=record_rate,
+        beliefs=beliefs,
+        teams=teams,
     )
 
 
@@ -217,19 +233,26 @@ def run_match(
     on_tick: Callable[[World], None] | None = None,
     comms: DeliveryModel | None = None,
     disturbances: Disturber | None = None,
+    record_rate: float = DEFAULT_RATE,
+    beliefs: Beliefs | None = None,
+    teams: Mapping[str, str] | None = None,
 ) -> MatchResult:
     """The match loop shared by the runtimes: frames out, commands in, the world steps, and
     the team messages go through a `TeamWireless` of model ``comms`` (default: the
     defaults of :class:`~.comms.DeliveryModel`). After each step ``disturbances`` (if any)
     acts on the world and the team networks and filters the frames, before the team
-    messages are added and before ``on_tick``.
+    messages are added and before ``on_tick``. ``record`` receives a `record.Recorder`'s
+    lines at ``record_rate`` with the ``beliefs`` (if given) and the ``teams`` names.
 
     A KeyboardInterrupt inside the loop becomes `MatchInterrupted` with the result so far
     (the record holds every tick played)."""
     started = time.perf_counter()
     wireless = TeamWireless(world, comms if comms is not None else DeliveryModel())
-    if record is not None:
-        write_header(record, world)
+    recorder = (
+        Recorder(record, world, rate=record_rate, beliefs=beliefs, teams=teams)
+        if record is not None
+        else None
+    )
     world.start()
 
     def sense(commands: Mapping[str, JointCommand]) -> dict[str, SensorFrame]:
@@ -240,25 +263,24 @@ def run_match(
 
     frames: Mapping[str, SensorFrame] = sense({})
     half_time_since: float | None = None
-    logged = 0
-    ticks = 0
     try:
         while world.gc.state is not GameState.FINISHED:
             commands = decide(world, frames)
             wireless.send(frames, commands)
             frames = sense(commands)
-            ticks += 1
             if world.gc.state is GameState.INITIAL:
                 half_time_since = world.time if half_time_since is None else half_time_since
                 if world.time - half_time_since >= HALF_TIME_PAUSE:
                     world.start()
                     half_time_since = None
-            if record is not None:
-                logged = write_tick(record, world, ticks, logged)
+            if recorder is not None:
+                recorder.tick()
             if on_tick is not None:
                 on_tick(world)
     except KeyboardInterrupt:
         raise MatchInterrupted(_result(world, started, wireless)) from None
+    if recorder is not None:
+        recorder.finish()
     return _result(world, started, wireless)
 
 

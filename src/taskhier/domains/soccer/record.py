@@ -1,21 +1,29 @@
 """The match record (`taskhier soccer --record FILE`): a self-describing JSON Lines log.
 
-Line 1 is a header naming the format and its version, the match rules, the robots, and the
-fields of every kind of row with their units. Every further line is one JSON object with a
-``kind``: ``state`` (the ball and every robot once a simulated second), ``event`` (what the
-simulator saw: goals, falls, penalties, balls out) or ``game`` (the GameController's state
-changes). `read_record` reads a file back into typed rows; any fault in it is a
-`RecordError` naming the file, the line and the field.
+Line 1 is a header naming the format and its version, the match rules, the robots, the
+rate of the state rows and the fields of every kind of row with their units. Every further
+line is one JSON object with a ``kind``: ``state`` (the ball and every robot, ``rate`` times a
+simulated second), ``event`` (what the simulator saw: goals, falls, penalties, balls out) or
+``game`` (the GameController's state changes). `read_record` reads a file back into typed
+rows; any fault in it is a `RecordError` naming the file, the line and the field.
+
+Version 2 (written now) adds to each state row every robot's ``status`` (up, fallen,
+getting up, penalised, limp), the game (state, half, clock, score) and, for each robot whose
+controller keeps one, its belief: the pose its localiser estimates and the ball its tracker
+estimates, on the field. The beliefs come from the controllers' own perception modules,
+read by the match runner after their tick (`belief_of`); nothing the robots get is changed,
+so a record with beliefs is the same match as one without. Version 1 files (state rows with
+poses and the ball only, once a second) are still read.
 """
 
 from __future__ import annotations
 
 import json
 import math
-from collections.abc import Mapping
-from dataclasses import asdict, dataclass
+from collections.abc import Callable, Mapping
+from dataclasses import asdict, dataclass, field
 from pathlib import Path
-from typing import IO, TYPE_CHECKING, Any
+from typing import IO, TYPE_CHECKING, Any, Protocol, runtime_checkable
 
 from taskhier.domains.soccer.sim.interface import TICK
 
@@ -23,7 +31,14 @@ if TYPE_CHECKING:
     from taskhier.domains.soccer.sim.world import World
 
 FORMAT = "taskhier-match-record"
-VERSION = 1
+VERSION = 2
+#: The versions `read_record` reads.
+READS = (1, 2)
+#: State rows a simulated second by default (`taskhier soccer --record-rate`): small files;
+#: a replay looks smooth from about 10.
+DEFAULT_RATE = 1.0
+#: What a robot's ``status`` can be.
+STATUSES = ("up", "fallen", "getting_up", "penalised", "limp")
 #: The fields of each kind of row and their units; NAME stands for a robot's name.
 FIELDS: dict[str, dict[str, str]] = {
     "state": {
@@ -35,12 +50,25 @@ FIELDS: dict[str, dict[str, str]] = {
         "robots.NAME.x": "m",
         "robots.NAME.y": "m",
         "robots.NAME.theta": "rad",
+        "robots.NAME.status": "|".join(STATUSES),
+        "game.state": "GameController state",
+        "game.half": "count",
+        "game.secs_remaining": "s",
+        "game.score.A": "goals",
+        "game.score.B": "goals",
+        "game.attack.A": "+1 attacking +x, -1 attacking -x",
+        "game.attack.B": "+1 attacking +x, -1 attacking -x",
+        "beliefs.NAME.x": "m (localiser)",
+        "beliefs.NAME.y": "m (localiser)",
+        "beliefs.NAME.theta": "rad (localiser)",
+        "beliefs.NAME.localiser": "lost|uncertain|localised",
+        "beliefs.NAME.ball": "[x, y] m on the field (ball tracker), null when lost",
     },
     "event": {"t": "s", "text": "text"},
     "game": {"t": "s", "text": "text"},
 }
-#: Digits the positions and velocities are rounded to (micrometres).
-DIGITS = 6
+#: Digits the positions, headings and velocities are rounded to (millimetres, milliradians).
+DIGITS = 3
 
 
 class RecordError(ValueError):
@@ -65,21 +93,50 @@ class Robot:
 
 @dataclass(frozen=True)
 class Header:
-    """The first line: format version, the tick length, the rules and the robots."""
+    """The first line: format version, the tick length, the rules and the robots; from
+    version 2 the state rows' rate (Hz) and, when the runner knew them, the team names."""
 
     version: int
     tick: float
     rules: dict[str, float]
     robots: tuple[Robot, ...]
+    rate: float = DEFAULT_RATE
+    teams: dict[str, str] = field(default_factory=dict)
 
 
 @dataclass(frozen=True)
 class Pose:
-    """A robot's place on the field (m) and heading (rad)."""
+    """A robot's place on the field (m), heading (rad) and status (one of `STATUSES`;
+    version 1 records say nothing, read as ``"up"``)."""
 
     x: float
     y: float
     theta: float
+    status: str = "up"
+
+
+@dataclass(frozen=True)
+class Belief:
+    """What a robot believes: its localiser's pose (m, rad) and how sure it is, and its
+    ball tracker's ball on the field (m; None when lost)."""
+
+    x: float
+    y: float
+    theta: float
+    localiser: str
+    ball: tuple[float, float] | None
+
+
+@dataclass(frozen=True)
+class Game:
+    """The GameController as the simulator runs it: state, half, clock (s) and score."""
+
+    state: str
+    half: int
+    secs_remaining: float
+    score: dict[str, int]
+    #: Per team, +1 when it attacks +x this half, -1 when it attacks -x.
+    attack: dict[str, int]
 
 
 @dataclass(frozen=True)
@@ -99,6 +156,8 @@ class StateRow:
     t: float
     ball: Ball
     robots: dict[str, Pose]
+    game: Game | None = None
+    beliefs: dict[str, Belief] = field(default_factory=dict)
 
 
 @dataclass(frozen=True)
@@ -136,51 +195,148 @@ def _line(out: IO[str], data: Mapping[str, Any]) -> None:
     out.write(json.dumps(data, separators=(",", ":")) + "\n")
 
 
-def write_header(out: IO[str], world: World) -> None:
-    """The header line for a match about to be played in `world`."""
-    robots = [asdict(Robot(r.name, r.team, r.team_number, r.player)) for r in world.robots.values()]
-    rules = {k: v for k, v in asdict(world.rules).items() if isinstance(v, int | float)}
-    _line(
-        out,
-        {
-            "format": FORMAT,
-            "version": VERSION,
-            "tick": TICK,
-            "rules": rules,
-            "robots": robots,
-            "fields": FIELDS,
-        },
-    )
+@runtime_checkable
+class Perceiving(Protocol):
+    """A controller whose perception modules a record can read (the rUNSWift robot):
+    ``pose()`` its localiser's estimate (``x``, ``y``, ``theta``, ``block``), ``ball()`` its
+    tracker's ball with an ``estimate`` relative to the robot (``x``, ``y``, ``block``)."""
+
+    def pose(self) -> Any: ...
+
+    def ball(self) -> Any: ...
 
 
-def write_tick(out: IO[str], world: World, ticks: int, logged: int) -> int:
-    """The rows of the tick just played: new events, game changes, and the state once a
-    second. `logged` is how many of the world's log entries are written; returns the new
-    count."""
-    for when, what in world.log[logged:]:
-        _line(out, {"kind": "event", "t": round(when, 2), "text": what})
-    for when, what in world.gc.events:
-        if abs(when - world.time) < TICK / 2:
-            _line(out, {"kind": "game", "t": round(when, 2), "text": what})
-    if ticks % round(1 / TICK) == 0:
-        ball = world.ball
+def belief_of(controller: object) -> Belief | None:
+    """The belief a controller's perception modules hold after its last tick, or None for
+    a controller without them (a standing or a simple robot) or before its first tick."""
+    if not isinstance(controller, Perceiving):
+        return None
+    pose, ball = controller.pose(), controller.ball()
+    if pose is None or ball is None:
+        return None
+    seen = None
+    estimate = ball.estimate
+    if estimate.block != "lost":
+        c, s = math.cos(pose.theta), math.sin(pose.theta)
+        seen = (pose.x + c * estimate.x - s * estimate.y, pose.y + s * estimate.x + c * estimate.y)
+    return Belief(pose.x, pose.y, pose.theta, str(pose.block), seen)
+
+
+#: What the runner asks for the beliefs of the robots, by name, after each tick.
+Beliefs = Callable[[], Mapping[str, Belief]]
+
+
+def _status(robot: Any) -> str:
+    if robot.penalised:
+        return "penalised"
+    if robot.limp:
+        return "limp"
+    if robot.body.fallen is not None:
+        return "getting_up" if robot.body.getup_progress > 0 else "fallen"
+    return "up"
+
+
+def _round(value: float) -> float:
+    return round(value, DIGITS)
+
+
+class Recorder:
+    """Writes a match record of `world` to `out` as the match is played: the header now,
+    then `tick` after every tick. State rows come `rate` times a simulated second (a
+    divisor of the 100 Hz tick rate is exact), and `finish` adds the final state;
+    `beliefs` (if given) adds each robot's
+    belief; `teams` names the teams in the header (e.g. ``{"A": "runswift2010"}``)."""
+
+    def __init__(
+        self,
+        out: IO[str],
+        world: World,
+        *,
+        rate: float = DEFAULT_RATE,
+        beliefs: Beliefs | None = None,
+        teams: Mapping[str, str] | None = None,
+    ) -> None:
+        if not (math.isfinite(rate) and 0 < rate <= 1 / TICK):
+            raise ValueError(f"record rate must be in (0, {1 / TICK:g}] Hz, got {rate}")
+        self.out = out
+        self.world = world
+        self.every = max(1, round(1 / (TICK * rate)))
+        self.beliefs = beliefs
+        self.logged = 0
+        self.ticks = 0
+        robots = [
+            asdict(Robot(r.name, r.team, r.team_number, r.player)) for r in world.robots.values()
+        ]
+        rules = {k: v for k, v in asdict(world.rules).items() if isinstance(v, int | float)}
         _line(
             out,
             {
-                "kind": "state",
-                "t": round(world.time, 2),
-                "ball": {k: round(getattr(ball, k), DIGITS) for k in ("x", "y", "vx", "vy")},
-                "robots": {
-                    r.name: {
-                        "x": round(r.body.x, DIGITS),
-                        "y": round(r.body.y, DIGITS),
-                        "theta": round(r.body.theta, DIGITS),
-                    }
-                    for r in world.robots.values()
-                },
+                "format": FORMAT,
+                "version": VERSION,
+                "tick": TICK,
+                "rate": 1 / (TICK * self.every),
+                "teams": dict(teams or {}),
+                "rules": rules,
+                "robots": robots,
+                "fields": FIELDS,
             },
         )
-    return len(world.log)
+
+    def tick(self) -> None:
+        """The rows of the tick just played: new events, game changes, and the state when
+        its time has come."""
+        world, out = self.world, self.out
+        self.ticks += 1
+        for when, what in world.log[self.logged :]:
+            _line(out, {"kind": "event", "t": round(when, 2), "text": what})
+        self.logged = len(world.log)
+        for when, what in world.gc.events:
+            if abs(when - world.time) < TICK / 2:
+                _line(out, {"kind": "game", "t": round(when, 2), "text": what})
+        if self.ticks % self.every == 0:
+            _line(out, self.state())
+
+    def finish(self) -> None:
+        """The state at the end of the match, unless the last tick's row holds it."""
+        if self.ticks % self.every != 0:
+            _line(self.out, self.state())
+
+    def state(self) -> dict[str, Any]:
+        """The state row of the world as it is now."""
+        world, ball, gc = self.world, self.world.ball, self.world.gc
+        row: dict[str, Any] = {
+            "kind": "state",
+            "t": round(world.time, 2),
+            "ball": {k: _round(getattr(ball, k)) for k in ("x", "y", "vx", "vy")},
+            "robots": {
+                r.name: {
+                    "x": _round(r.body.x),
+                    "y": _round(r.body.y),
+                    "theta": _round(r.body.theta),
+                    "status": _status(r),
+                }
+                for r in world.robots.values()
+            },
+            "game": {
+                "state": gc.state.name,
+                "half": gc.half,
+                "secs_remaining": round(gc.secs_remaining, 2),
+                "score": world.score(),
+                "attack": {t: -round(world.own_goal_sign(t)) for t in ("A", "B")},
+            },
+        }
+        if self.beliefs is not None:
+            row["beliefs"] = {
+                name: {
+                    "x": _round(b.x),
+                    "y": _round(b.y),
+                    "theta": _round(b.theta),
+                    "localiser": b.localiser,
+                    "ball": None if b.ball is None else [_round(v) for v in b.ball],
+                }
+                for name, b in self.beliefs().items()
+            }
+        return row
 
 
 class _Fields:
@@ -242,8 +398,9 @@ def _header(fields: _Fields, data: Any) -> Header:
     if data.get("format") != FORMAT:
         raise fields.fail("format", f"expected {FORMAT!r}: not a taskhier match record")
     version = fields.integer(data, "version", "version")
-    if version != VERSION:
-        raise fields.fail("version", f"version {version}, this taskhier reads {VERSION}")
+    if version not in READS:
+        known = " and ".join(map(str, READS))
+        raise fields.fail("version", f"version {version}, this taskhier reads {known}")
     tick = fields.number(data, "tick", "tick")
     rules_data = fields.mapping(fields.get(data, "rules", "rules"), "rules")
     rules = {k: fields.number(rules_data, k, f"rules.{k}") for k in rules_data}
@@ -265,10 +422,51 @@ def _header(fields: _Fields, data: Any) -> Header:
     names = [r.name for r in robots]
     if len(set(names)) != len(names):
         raise fields.fail("robots", "robot names repeat")
-    return Header(version, tick, rules, tuple(robots))
+    if version == 1:
+        return Header(version, tick, rules, tuple(robots))
+    rate = fields.number(data, "rate", "rate")
+    if rate <= 0:
+        raise fields.fail("rate", f"expected a rate above 0 Hz, got {rate}")
+    teams_data = fields.mapping(fields.get(data, "teams", "teams"), "teams")
+    teams = {k: fields.text(teams_data, k, f"teams.{k}") for k in teams_data}
+    return Header(version, tick, rules, tuple(robots), rate, teams)
 
 
-def _row(fields: _Fields, data: Any, robots: tuple[str, ...]) -> Row:
+def _game(fields: _Fields, data: Any) -> Game:
+    game = fields.mapping(data, "game")
+    state = fields.text(game, "state", "game.state")
+    half = fields.integer(game, "half", "game.half")
+    secs = fields.number(game, "secs_remaining", "game.secs_remaining")
+    score_data = fields.mapping(fields.get(game, "score", "game.score"), "game.score")
+    score = {k: fields.integer(score_data, k, f"game.score.{k}") for k in ("A", "B")}
+    attack_data = fields.mapping(fields.get(game, "attack", "game.attack"), "game.attack")
+    attack = {k: fields.integer(attack_data, k, f"game.attack.{k}") for k in ("A", "B")}
+    return Game(state, half, secs, score, attack)
+
+
+def _belief(fields: _Fields, data: Any, where: str) -> Belief:
+    entry = fields.mapping(data, where)
+    x, y, theta = (fields.number(entry, k, f"{where}.{k}") for k in ("x", "y", "theta"))
+    localiser = fields.text(entry, "localiser", f"{where}.localiser")
+    ball = fields.get(entry, "ball", f"{where}.ball")
+    if ball is None:
+        return Belief(x, y, theta, localiser, None)
+    if not isinstance(ball, list) or len(ball) != 2:
+        raise fields.fail(f"{where}.ball", f"expected [x, y] or null, got {_kind(ball)}")
+    pair = {"x": ball[0], "y": ball[1]}
+    return Belief(
+        x,
+        y,
+        theta,
+        localiser,
+        (
+            fields.number(pair, "x", f"{where}.ball[0]"),
+            fields.number(pair, "y", f"{where}.ball[1]"),
+        ),
+    )
+
+
+def _row(fields: _Fields, data: Any, robots: tuple[str, ...], version: int) -> Row:
     data = fields.mapping(data, "row")
     kind = fields.text(data, "kind", "kind")
     if kind in ("event", "game"):
@@ -287,10 +485,26 @@ def _row(fields: _Fields, data: Any, robots: tuple[str, ...]) -> Row:
     poses = {}
     for name in robots:
         pose = fields.mapping(robots_data[name], f"robots.{name}")
-        poses[name] = Pose(
-            *(fields.number(pose, k, f"robots.{name}.{k}") for k in ("x", "y", "theta"))
-        )
-    return StateRow(t, ball, poses)
+        x, y, theta = (fields.number(pose, k, f"robots.{name}.{k}") for k in ("x", "y", "theta"))
+        status = "up"
+        if version > 1:
+            status = fields.text(pose, "status", f"robots.{name}.status")
+            if status not in STATUSES:
+                raise fields.fail(
+                    f"robots.{name}.status",
+                    f"expected one of {', '.join(STATUSES)}, got {status!r}",
+                )
+        poses[name] = Pose(x, y, theta, status)
+    if version == 1:
+        return StateRow(t, ball, poses)
+    game = _game(fields, fields.get(data, "game", "game"))
+    beliefs_data = fields.mapping(data.get("beliefs", {}), "beliefs")
+    beliefs = {}
+    for name, item in beliefs_data.items():
+        if name not in robots:
+            raise fields.fail(f"beliefs.{name}", "not one of the header's robots")
+        beliefs[name] = _belief(fields, item, f"beliefs.{name}")
+    return StateRow(t, ball, poses, game, beliefs)
 
 
 def read_record(path: str | Path) -> MatchRecord:
@@ -318,7 +532,7 @@ def read_record(path: str | Path) -> MatchRecord:
             header = _header(fields, data)
             names = tuple(r.name for r in header.robots)
         else:
-            rows.append(_row(fields, data, names))
+            rows.append(_row(fields, data, names, header.version))
     if header is None:
         raise RecordError(source, 0, "header", "the file is empty")
     return MatchRecord(header, tuple(rows))

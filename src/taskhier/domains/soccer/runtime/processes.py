@@ -40,6 +40,7 @@ from taskhier.domains.soccer.gamecontroller.controller import MatchRules
 from taskhier.domains.soccer.gamecontroller.protocol import ReturnData, ReturnMessage
 from taskhier.domains.soccer.gamecontroller.receiver import send_return
 from taskhier.domains.soccer.match import TEAMS, MatchResult, Talker, TeamFactory, run_match
+from taskhier.domains.soccer.record import DEFAULT_RATE
 from taskhier.domains.soccer.runtime.child import (
     connect_to_parent,
     inject,
@@ -229,6 +230,8 @@ def play_match_processes(
     faults: Mapping[str, tuple[float, str]] | None = None,
     profile: str = "realistic",
     comms: DeliveryModel | None = None,
+    record_rate: float = DEFAULT_RATE,
+    teams: Mapping[str, str] | None = None,
 ) -> ProcessMatchResult:
     """Play a match with a GameController process and six robot processes (teams by name,
     see `match.TEAMS`, or as team factories that pickle, e.g. a ``RunswiftTeam`` with
@@ -238,8 +241,10 @@ def play_match_processes(
     In lockstep (the default) the world waits for every answer; with `realtime` each tick
     also waits for its wall-clock time, so a match lasts as long as a real one. `faults`
     maps robot names, or `GAMECONTROLLER`, to (simulated time, "die" | "stall") for fault
-    injection. Raises `GameControllerError` if the GameController process dies or does not
-    answer for `gamecontroller_timeout` seconds."""
+    injection. ``record`` receives the match record at ``record_rate`` (without beliefs:
+    the controllers' perception lives in the robot processes), naming the ``teams``.
+    Raises `GameControllerError` if the GameController process dies or does not answer for
+    `gamecontroller_timeout` seconds."""
     factory_a, factory_b = (_factory(team_a), _factory(team_b))
     faults = faults or {}
     rules = rules or MatchRules()
@@ -327,7 +332,9 @@ def play_match_processes(
                 processes[name].terminate()
             return commands
 
-        result = run_match(world, decide, record=record, comms=model)
+        result = run_match(
+            world, decide, record=record, comms=model, record_rate=record_rate, teams=teams
+        )
         stats = gc.stop()
     finally:
         received = _final_reports(router, live)
