@@ -69,3 +69,23 @@ def tab(browser: Any) -> Iterator[Tab]:
     page = context.new_page()
     yield Tab(page)
     context.close()
+
+
+def play_tiny_match(folder: Path) -> tuple[Path, Path]:
+    """Play a tiny match of the rUNSWift team against the simple team with `taskhier
+    soccer`: a record at 10 Hz and a trace of team A's trees (each 10th tick) in `folder`."""
+    from tests.cli.helpers import taskhier
+
+    record, trace = folder / "match.jsonl", folder / "trees.jsonl"
+    args = ["soccer", "--team-a", "runswift2010", "--team-b", "simple", "--halves", "1"]
+    args += ["--half-seconds", "4", "--ready-seconds", "2", "--set-seconds", "0.5", "--seed", "1"]
+    args += ["--record", str(record), "--record-rate", "10", "--trace", str(trace), "--json"]
+    done = taskhier(*args)
+    assert done.returncode == 0, done.stderr
+    return record, trace
+
+
+@pytest.fixture(scope="session")
+def tiny_match(tmp_path_factory: pytest.TempPathFactory) -> tuple[Path, Path]:
+    """The record and trace of `play_tiny_match`, played once for the session."""
+    return play_tiny_match(tmp_path_factory.mktemp("match"))

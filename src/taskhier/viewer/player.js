@@ -4,6 +4,8 @@
  * Contract (stable; the soccer, four-room and taxi viewers and the live monitor use it):
  *
  *   Player.data()  -> the page's inline data (the `data` given to taskhier.viewer.page.page).
+ *   Player.tree(table, n) -> tree n of a taskhier.viewer.trees.TreeTable's data ({nodes,
+ *                    trees}) as the node objects tree(i, key) returns (null for n null)
  *   Player.create(spec) -> player, where spec has
  *     title     string shown in the header
  *     frames    number of frames now (frames are 0 .. frames-1; player.grow(n) adds more)
@@ -255,7 +257,8 @@ const Player = (() => {
       },
       select(key) {
         selected = key;
-        side();
+        if (frames) draw();
+        else side();
       },
       selected: () => selected,
       addToggle(id, label, checked, onChange) {
@@ -293,5 +296,13 @@ const Player = (() => {
     return player;
   }
 
-  return { create, data };
+  function tree(table, number) {
+    if (number === null || number === undefined || !table.trees[number]) return null;
+    return table.trees[number].map((id) => {
+      const [path, module, action, status, block] = table.nodes[id];
+      return { path, module, action, status, block };
+    });
+  }
+
+  return { create, data, tree };
 })();

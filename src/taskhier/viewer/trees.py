@@ -16,47 +16,68 @@ from taskhier.core.hierarchy import Hierarchy
 from taskhier.core.module import Module
 from taskhier.execution.trace import TickRecord
 
-#: A block is shown cut to this many characters.
+#: A block is shown cut to this many characters, its numbers to this many decimals.
 BLOCK_TEXT = 80
+DECIMALS = 1
 #: The unrolled task graph stops at this depth (a guard against a very deep hierarchy).
 GRAPH_DEPTH = 24
 
 
+def _rounded(value: Any) -> Any:
+    if isinstance(value, float):
+        return round(value, DECIMALS)
+    if isinstance(value, list):
+        return [_rounded(v) for v in value]
+    if isinstance(value, dict):
+        return {k: _rounded(v) for k, v in value.items()}
+    return value
+
+
 def _short(value: Any) -> str | None:
-    """A block as short text (None stays None)."""
+    """A block as short text (None stays None), its numbers rounded."""
     if value is None:
         return None
-    text = value if isinstance(value, str) else json.dumps(value, separators=(",", ":"))
+    if isinstance(value, str):
+        text = value
+    else:
+        text = json.dumps(_rounded(value), separators=(",", ":"), default=str)
     return text if len(text) <= BLOCK_TEXT else text[: BLOCK_TEXT - 1] + "…"
 
 
 class TreeTable:
-    """Distinct execution trees, each a list of nodes ``{path, module, action, status,
-    block}`` in pre-order (the player's ``tree(i, key)`` shape); `add` returns a tree's
-    number in `trees`."""
+    """Distinct execution trees made of distinct nodes, as a page carries them: `nodes`
+    holds each distinct node once as ``[path, module, action, status, block]`` and `trees`
+    each distinct tree once as the list of its nodes' numbers, in pre-order. `add` returns
+    a tree's number; ``Player.tree(table, number)`` in player.js turns it back into the
+    ``{path, module, action, status, block}`` nodes the player shows. `data` is the
+    JSON-able ``{"nodes": ..., "trees": ...}``."""
 
     def __init__(self) -> None:
-        self.trees: list[list[dict[str, Any]]] = []
-        self._index: dict[str, int] = {}
+        self.nodes: list[list[Any]] = []
+        self.trees: list[list[int]] = []
+        self._nodes: dict[tuple[Any, ...], int] = {}
+        self._trees: dict[tuple[int, ...], int] = {}
 
     def add(self, record: TickRecord) -> int:
         """The number of `record`'s tree in `trees` (added if not seen before)."""
-        nodes = [
-            {
-                "path": node.path,
-                "module": node.module,
-                "action": node.action,
-                "status": node.status,
-                "block": _short(node.block),
-            }
-            for node in record.nodes
-        ]
-        key = json.dumps(nodes, separators=(",", ":"))
-        found = self._index.get(key)
-        if found is None:
-            found = self._index[key] = len(self.trees)
-            self.trees.append(nodes)
-        return found
+        ids = []
+        for node in record.nodes:
+            key = (node.path, node.module, node.action, node.status, _short(node.block))
+            found = self._nodes.get(key)
+            if found is None:
+                found = self._nodes[key] = len(self.nodes)
+                self.nodes.append(list(key))
+            ids.append(found)
+        shape = tuple(ids)
+        number = self._trees.get(shape)
+        if number is None:
+            number = self._trees[shape] = len(self.trees)
+            self.trees.append(ids)
+        return number
+
+    def data(self) -> dict[str, Any]:
+        """The table as a page carries it."""
+        return {"nodes": self.nodes, "trees": self.trees}
 
 
 def task_graph(hierarchy: Hierarchy) -> list[dict[str, str]]:
