@@ -19,6 +19,9 @@ from taskhier.domains.episode_record import Grid, Header, Step
 from taskhier.execution.engine import Engine, Mode
 from taskhier.execution.trace import TickRecord
 
+#: The learning rate `Learned.train` uses per domain: the four-room house's is that of its
+#: benchmark (BENCHMARKS.md, figure 3); taxi keeps `RunConfig`'s.
+ALPHA = {"fourroom": 0.5, "taxi": 0.25}
 #: Names of the four-room moves by effector value, joined as "right+up".
 _MOVE_NAMES = {("x", -1): "left", ("x", 1): "right", ("y", -1): "down", ("y", 1): "up"}
 
@@ -238,7 +241,9 @@ class Learned:
             save_progress,
         )
 
-        config = RunConfig(domain=domain, variant=variant, method="maxq", steps=steps)
+        config = RunConfig(
+            domain=domain, variant=variant, method="maxq", steps=steps, alpha=ALPHA[domain]
+        )
         problem = DOMAINS[domain].require_learnable(domain)(variant, config.abstraction)
         learner = build_learner(config, problem, seed)
         while learner.steps < steps:
