@@ -38,7 +38,7 @@ line intersections by shape, and the centre circle.
 from __future__ import annotations
 
 import math
-from collections.abc import Iterable, Iterator
+from collections.abc import Callable, Iterable, Iterator
 from typing import Any, Literal, NamedTuple, Protocol
 
 import numpy as np
@@ -201,6 +201,9 @@ class Localiser:
         self._index_landmarks(field)
         self._lines = field.distance_map if field.lines or field.circle_radius else None
         self._summary_memo: tuple[Any, ...] | None = None
+        self._trig: tuple[tuple[FloatArray, FloatArray, FloatArray], ...] = ()
+        self._unmirrored: tuple[FloatArray, FloatArray] | None = None
+        self._split: tuple[FloatArray, FloatArray, FloatArray, FloatArray, FloatArray] | None = None
         self.reset()
 
     def _index_landmarks(self, field: FieldMap) -> None:
@@ -300,8 +303,7 @@ class Localiser:
         ddx = dx + step_sigma * noise[0]
         ddy = dy + step_sigma * noise[1]
         theta = self._theta
-        c = np.cos(theta)
-        s = np.sin(theta)
+        c, s = self._cos_sin(theta)
         self._x = self._x + c * ddx - s * ddy
         self._y = self._y + s * ddx + c * ddy
         # Headings are wrapped when resampled (sine and cosine do not mind meanwhile).
@@ -339,13 +341,13 @@ class Localiser:
         bearing = np.array(turned + line_bearings)
         labels = np.array(rows, dtype=np.intp)
         x, y, theta = self._x, self._y, self._theta
-        cos_t, sin_t = np.cos(theta), np.sin(theta)
+        cos_t, sin_t = self._cos_sin(theta)
         log_like = self._log_likelihood(
             self._chi2(labels, distance, bearing, x, y, cos_t, sin_t, lines)
         )
         here = log_like.sum(axis=0)
         there = here
-        fit_here = log_like[:points].sum(axis=0)
+        fit_here = log_like[:points].sum(axis=0) if points else here
         fit_there = fit_here
         posts = np.flatnonzero(self._label_is_post[labels])
         if self._centre is not None and len(posts):
@@ -365,7 +367,10 @@ class Localiser:
             there = here + change
             fit_there = fit_here + change
         if points:
-            self._track_quality(fit_here / points, fit_there / points)
+            mean_here = fit_here / points
+            self._track_quality(
+                mean_here, mean_here if fit_there is fit_here else fit_there / points
+            )
         self._weigh(here, there)
         shortfall = 1.0 - self._quality / self.reset_quality if self.reset_quality else 0.0
         resets = int(self.n * self.max_reset * min(1.0, max(0.0, shortfall))) if points else 0
@@ -383,7 +388,9 @@ class Localiser:
         """Fold one frame's fit into :attr:`quality`: the belief's expected geometric-mean
         likelihood of the point sightings, from each particle and from its mirror image."""
         mirror = self._mirror
-        fit = float(self._w @ ((1.0 - mirror) * np.exp(here) + mirror * np.exp(there)))
+        exp_here = np.exp(here)
+        exp_there = exp_here if there is here else np.exp(there)
+        fit = float(self._w @ (self._one_minus(mirror) * exp_here + mirror * exp_there))
         self._quality += self._quality_smoothing * (fit - self._quality)
 
     def _weigh(self, here: FloatArray, there: FloatArray) -> None:
@@ -391,13 +398,17 @@ class Localiser:
         frame's log-likelihoods from each; a particle whose mirror became likelier flips."""
         prior = self._w
         mirror = self._mirror
-        top = max(here.max(), there.max())
-        as_is = (1.0 - mirror) * np.exp(here - top)
-        mixed = as_is + mirror * np.exp(there - top)
+        same = there is here
+        top = here.max() if same else max(here.max(), there.max())
+        exp_here = np.exp(here - top)
+        exp_there = exp_here if same else np.exp(there - top)
+        as_is = self._one_minus(mirror) * exp_here
+        mixed = as_is + mirror * exp_there
         weights = prior * mixed
         mass = weights.sum()
         self._w = weights / mass if mass > 0.0 else np.full(self.n, 1.0 / self.n)
-        mirror = np.where(mixed > 0.0, 1.0 - as_is / np.where(mixed > 0.0, mixed, 1.0), mirror)
+        positive = mixed > 0.0
+        mirror = np.where(positive, 1.0 - as_is / np.where(positive, mixed, 1.0), mirror)
         flip = mirror > 0.5
         if self._centre is not None and flip.any():
             cx, cy = self._centre
@@ -406,6 +417,41 @@ class Localiser:
             self._theta = np.where(flip, self._theta + math.pi, self._theta)
             mirror = np.where(flip, 1.0 - mirror, mirror)
         self._mirror = mirror
+
+    def _cos_sin(self, theta: FloatArray) -> tuple[FloatArray, FloatArray]:
+        """``cos`` and ``sin`` of the headings ``theta``, kept for the last two arrays asked
+        (the filter replaces its arrays and never changes them in place): between two frames
+        motion, measurement and the summaries ask for the particles' headings again and
+        again, and for the moved ones of a summary."""
+        for kept in self._trig:
+            if kept[0] is theta:
+                return kept[1], kept[2]
+        c, s = np.cos(theta), np.sin(theta)
+        self._trig = ((theta, c, s), self._trig[0]) if self._trig else ((theta, c, s),)
+        return c, s
+
+    def _one_minus(self, mirror: FloatArray) -> FloatArray:
+        """``1 - mirror``, kept for the last mirror array asked."""
+        kept = self._unmirrored
+        if kept is not None and kept[0] is mirror:
+            return kept[1]
+        value: FloatArray = 1.0 - mirror
+        self._unmirrored = (mirror, value)
+        return value
+
+    def _weight_split(
+        self, w: FloatArray, mirror: FloatArray
+    ) -> tuple[FloatArray, FloatArray, FloatArray]:
+        """The weights of the particles as they are (``here``), of their mirror images
+        (``there``) and ``here - there``, kept for the last pair of arrays asked."""
+        split = self._split
+        if split is not None and split[0] is w and split[1] is mirror:
+            return split[2], split[3], split[4]
+        there = w * mirror
+        here = w - there
+        signed = here - there
+        self._split = (w, mirror, here, there, signed)
+        return here, there, signed
 
     def _chi2(
         self,
@@ -617,22 +663,22 @@ class Localiser:
             result: tuple[float, float, float, float, float] = memo[6]
             return result
         key = (x, y, theta, w, mirror, pending)
-        x, y, theta = _moved(x, y, theta, pending)
-        sin, cos = np.sin(theta), np.cos(theta)
+        x, y, theta = _moved(x, y, theta, pending, self._cos_sin)
+        cos, sin = self._cos_sin(theta)
         if self._centre is None:
             mx, my = float(w @ x), float(w @ y)
             s, c = float(w @ sin), float(w @ cos)
             var = float(w @ ((x - mx) ** 2 + (y - my) ** 2))
         else:
             cx, cy = self._centre
-            there = w * mirror
-            here = w - there
-            mx = float(here @ x) + float(there @ (2 * cx - x))
-            my = float(here @ y) + float(there @ (2 * cy - y))
-            signed = here - there
+            here, there, signed = self._weight_split(w, mirror)
+            mirror_x = 2 * cx - x
+            mirror_y = 2 * cy - y
+            mx = float(here @ x) + float(there @ mirror_x)
+            my = float(here @ y) + float(there @ mirror_y)
             s, c = float(signed @ sin), float(signed @ cos)
             var = float(here @ ((x - mx) ** 2 + (y - my) ** 2))
-            var += float(there @ ((2 * cx - x - mx) ** 2 + (2 * cy - y - my) ** 2))
+            var += float(there @ ((mirror_x - mx) ** 2 + (mirror_y - my) ** 2))
         heading_spread = math.sqrt(-2.0 * math.log(min(1.0, max(math.hypot(s, c), 1e-300))))
         result = mx, my, math.atan2(s, c), math.sqrt(max(0.0, var)), heading_spread
         self._summary_memo = (*key, result)
@@ -785,13 +831,14 @@ def _moved(
     y: FloatArray,
     theta: FloatArray,
     pending: tuple[float, float, float, float, float],
+    cos_sin: Callable[[FloatArray], tuple[FloatArray, FloatArray]] | None = None,
 ) -> tuple[FloatArray, FloatArray, FloatArray]:
-    """The particles moved by the pending motion, noise-free."""
+    """The particles moved by the pending motion, noise-free (``cos_sin`` of the headings
+    from a cache, if given)."""
     dx, dy, dtheta, _, _ = pending
     if not (dx or dy or dtheta):
         return x, y, theta
-    c = np.cos(theta)
-    s = np.sin(theta)
+    c, s = (np.cos(theta), np.sin(theta)) if cos_sin is None else cos_sin(theta)
     return x + c * dx - s * dy, y + s * dx + c * dy, _wrap(theta + dtheta)
 
 
