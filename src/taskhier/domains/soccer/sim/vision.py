@@ -36,6 +36,7 @@ from __future__ import annotations
 import math
 from collections.abc import Sequence
 from dataclasses import dataclass, field
+from typing import NamedTuple
 
 import numpy as np
 import numpy.typing as npt
@@ -57,6 +58,9 @@ LINE_SPACING = 0.1
 MAX_LINE_POINTS = 8
 #: The centre circle is recognised when at least this many of its points are in the image.
 CIRCLE_MIN_POINTS = 6
+#: Angle (rad) by which a robot's cone must miss the image's for the line points to skip its
+#: occlusion test: far above the rounding of the dot-product tests (about 1e-14 rad).
+_CONE_SLACK = 1e-6
 
 FloatArray = npt.NDArray[np.float64]
 
@@ -92,10 +96,11 @@ class WorldObject:
     side: str | None = None
 
 
-@dataclass(frozen=True)
-class Sighting:
+class Sighting(NamedTuple):
     """One thing seen in one frame, relative to the robot (noisy), labelled only as far as a
-    2010 vision system could tell.
+    2010 vision system could tell. An immutable record (a named tuple: a match makes about
+    ten of them per image, and a tuple is built several times faster than a frozen
+    dataclass).
 
     ``kind`` and ``ident``:
 
@@ -379,9 +384,11 @@ class Vision:
         rng = self.rng
         if rng.random() < noise.miss + noise.miss_per_metre * distance:
             return
-        measured = max(0.0, distance + float(rng.normal(0.0, sigma)))
-        bearing = _wrap(bearing + float(rng.normal(0.0, spread)))
-        seen.append(Sighting(kind, ident, measured, bearing, side))
+        # ``0.0 + sigma * z`` is what ``rng.normal(0.0, sigma)`` returns, from the same draw.
+        normal = rng.standard_normal
+        measured = distance + (0.0 + sigma * normal())
+        bearing = _wrap(bearing + (0.0 + spread * normal()))
+        seen.append(Sighting(kind, ident, measured if measured > 0.0 else 0.0, bearing, side))
 
     def _lines(
         self,
@@ -457,7 +464,12 @@ class Vision:
             else:
                 band |= d >= near
         mask &= band
+        half_width = cam.horizontal_fov / 2
         for bd, bb, width, _ in blockers:
+            # A robot beyond every point, or whose cone misses the image's by more than any
+            # rounding, hides none of them: the test below would clear no bit of the mask.
+            if bd >= reach or abs(_wrap(bb - view.head_yaw)) > half_width + width + _CONE_SLACK:
+                continue
             direction = view.heading + bb
             behind = dx * math.cos(direction) + dy * math.sin(direction) > d * math.cos(width)
             mask &= ~((d > bd) & behind)
