@@ -72,6 +72,8 @@ def test_options_that_do_not_apply_are_refused(tmp_path: Path) -> None:
     refused("learn", "taxi", "--method", "smdp", "--no-all-states", says="--no-all-states:")
     refused("learn", "taxi", "--method", "flat", "--no-abstraction", says="--abstraction:")
     refused("learn", "taxi", "--alpha", "0", says="argument --alpha: expected a finite number")
+    refused("learn", "taxi", "--schedule", "constant", "--decay-visits", "5", says="--decay-vis")
+    refused("learn", "taxi", "--alpha", "0.1", "--alpha-min", "0.2", says="minimum rate must be")
     refused("learn", "taxi", "--plot", str(tmp_path / "c.bmp"), says="cannot write a '.bmp'")
 
 

@@ -119,7 +119,7 @@ def test_other_seeds_are_another_run(tmp_path: Path, interrupted: dict[str, Any]
         ("finished.0.train_seconds", "1", "finished\\[0\\].train_seconds: expected a number"),
         ("current.learner.exploration.kind", "boltzmann", "exploration.kind: expected 'epsilon'"),
         ("current.learner.rng.state.inc", 1.5, r"rng.state.inc: expected an integer"),
-        ("current.learner.tables.0.entries.0", [1], r"entries\[0\]: expected a \[key, value\]"),
+        ("current.learner.tables.0.entries.0", [1], r"entries\[0\]: expected a \[key, value, vis"),
         ("current.seed", 5, "current.seed: expected a seed not yet finished"),
         ("current.learner", None, "current.learner is missing"),
     ],

@@ -12,8 +12,9 @@ from taskhier.execution.instance import Instance
 from taskhier.learning import FlatQLearner, HierarchicalLearner, LearnedPolicy
 from taskhier.learning.graph import ActionRef, Call
 from taskhier.learning.problem import Problem
+from taskhier.learning.rates import Rate
 from taskhier.learning.runner import Deciding, build_engine
-from taskhier.learning.tables import RowTable
+from taskhier.learning.tables import UNTRIED, RowTable, known
 
 
 def test_the_learner_engine_is_strict_and_the_modules_keep_their_policies() -> None:
@@ -81,7 +82,7 @@ class Uncached(HierarchicalLearner):
     def _value(self, call: Call) -> float:
         state = self._state(call.node)
         options = self._options(call, state)
-        return max(self._qvalue(call, r, state, False) for r in options)
+        return known(max(self._qvalue(call, r, state, False) for r in options))
 
     def _patch(self, call: Call, key: object, leaf: object) -> None:
         pass
@@ -102,11 +103,12 @@ def test_cached_values_give_the_tables_of_values_computed_afresh() -> None:
 
 
 def test_a_row_table_reads_and_writes_as_a_value_table() -> None:
-    table = RowTable("Q", ["a", "b"])
-    assert table.update((1, "a"), 2.0, 0.5) is True
-    assert table.update((1, "a"), 1.0, 0.5) is False
-    assert table.get((1, "a")) == 1.0 and table.get((1, "b")) == 0.0 and len(table) == 1
+    table = RowTable("Q", ["a", "b"], rate=Rate(0.5))
+    assert table.update((1, "a"), 2.0) is True, "the first update sets the entry"
+    assert table.update((1, "a"), 0.0) is True
+    assert table.update((1, "a"), 1.0) is False
+    assert table.get((1, "a")) == 1.0 and table.get((1, "b")) == UNTRIED and len(table) == 1
     copy = RowTable("Q", ["a", "b"])
-    copy.values = table.values
-    assert copy.values == {(1, "a"): 1.0} and len(copy) == 1
-    assert table.to_json()["entries"] == [[[1, "a"], 1.0]]
+    copy.load(table)
+    assert copy.values == {(1, "a"): 1.0} and copy.visits == {(1, "a"): 3} and len(copy) == 1
+    assert table.to_json()["entries"] == [[[1, "a"], 1.0, 3]]

@@ -29,8 +29,14 @@ if TYPE_CHECKING:
     from taskhier.learning.problem import Problem
 
 METHODS = ("maxq", "smdp", "flat")
-#: The defaults of the options that apply to one method or exploration only.
-DEFAULTS = {"epsilon": 0.1, "temperature": 50.0, "cooling": 0.99}
+#: The defaults of the options that apply to one method, schedule or exploration only.
+DEFAULTS = {
+    "epsilon": 0.1,
+    "temperature": 50.0,
+    "cooling": 0.99,
+    "decay_visits": 10.0,
+    "alpha_min": 0.0,
+}
 
 
 def add(commands: Any) -> None:
@@ -101,8 +107,28 @@ def add(commands: Any) -> None:
     learn.add_argument(
         "--alpha",
         type=number(maximum=1.0, above=0.0),
-        default=0.25,
-        help="learning rate, in (0, 1] (default: 0.25)",
+        help="learning rate in (0, 1]: the constant rate, or α in α·k/(k+n−1) for an "
+        "entry's n-th update (default: 0.25 constant, 1 visits); an entry's first update "
+        "always sets it to its target",
+    )
+    learn.add_argument(
+        "--schedule",
+        choices=("constant", "visits"),
+        default="visits",
+        help="learning rate per entry: constant, or decreasing with the entry's visits "
+        "(default: visits)",
+    )
+    learn.add_argument(
+        "--decay-visits",
+        type=number(above=0.0),
+        metavar="K",
+        help="visits schedule: k in α·k/(k+n−1), > 0 (default: 10)",
+    )
+    learn.add_argument(
+        "--alpha-min",
+        type=number(minimum=0.0, maximum=1.0),
+        metavar="RATE",
+        help="visits schedule: the rate never falls below RATE, in [0, --alpha] (default: 0)",
     )
     learn.add_argument(
         "--exploration",
@@ -164,6 +190,8 @@ def _check(args: argparse.Namespace) -> None:
     boltzmann = args.exploration == "boltzmann"
     refuse(args, boltzmann, "applies to --exploration boltzmann only", "--temperature", "--cooling")
     refuse(args, not boltzmann, "applies to --exploration epsilon only", "--epsilon")
+    visits = args.schedule == "visits"
+    refuse(args, visits, "applies to --schedule visits only", "--decay-visits", "--alpha-min")
     refuse(args, args.method == "maxq", "applies to --method maxq only", "--no-all-states")
     refuse(args, args.method != "flat", "does not apply to --method flat", "--abstraction")
     refuse(args, args.checkpoint is not None, "needs --checkpoint FILE.json", "--resume", "--force")
@@ -197,6 +225,7 @@ def run(args: argparse.Namespace) -> int:
 
     from taskhier.learning.experiment import RunConfig, SavedRun, Summary, load_progress
 
+    visits = args.schedule == "visits"
     config = RunConfig(
         domain=args.domain,
         variant=variant,
@@ -205,7 +234,10 @@ def run(args: argparse.Namespace) -> int:
         execution=args.execution,
         steps=args.steps,
         eval_every=args.eval_every,
-        alpha=args.alpha,
+        alpha=args.alpha if args.alpha is not None else (1.0 if visits else 0.25),
+        schedule=args.schedule,
+        decay_visits=DEFAULTS["decay_visits"] if args.decay_visits is None else args.decay_visits,
+        alpha_min=DEFAULTS["alpha_min"] if args.alpha_min is None else args.alpha_min,
         exploration=args.exploration,
         epsilon=DEFAULTS["epsilon"] if args.epsilon is None else args.epsilon,
         temperature=DEFAULTS["temperature"] if args.temperature is None else args.temperature,

@@ -20,7 +20,7 @@ from taskhier.learning.exploration import Exploration
 from taskhier.learning.tables import ValueTable
 
 FORMAT = "taskhier-checkpoint"
-VERSION = 1
+VERSION = 2
 
 
 class CheckpointError(ValueError):
@@ -114,11 +114,12 @@ def check_learner_state(fields: Fields, state: Any, field: str, exploration: str
         entries = fields.items(fields.get(table, "entries", where), f"{where}.entries")
         for number, entry in enumerate(entries):
             at = f"{where}.entries[{number}]"
-            pair = fields.items(entry, at)
-            if len(pair) != 2:
-                raise fields.fail(at, "a [key, value] pair", entry)
-            _check_key(fields, pair[0], f"{at}[0]")
-            fields.number(pair[1], f"{at}[1]")
+            triple = fields.items(entry, at)
+            if len(triple) != 3:
+                raise fields.fail(at, "a [key, value, visits] triple", entry)
+            _check_key(fields, triple[0], f"{at}[0]")
+            fields.number(triple[1], f"{at}[1]")
+            fields.integer(triple[2], f"{at}[2]", minimum=1)
     for key in ("rng", "env_rng"):
         _check_rng(fields, fields.get(state, key, field), f"{field}.{key}")
     for key in ("steps", "episodes"):
@@ -172,7 +173,7 @@ def restore_learner(learner: Learner, state: dict[str, Any]) -> None:
             table = ValueTable.from_json(data)
             if table.name not in by_name:
                 raise CheckpointError(f"checkpoint has a table {table.name!r} this learner lacks")
-            by_name[table.name].values = table.values
+            by_name[table.name].load(table)
         learner.rng.bit_generator.state = state["rng"]
         generator = np.random.Generator(np.random.PCG64())
         generator.bit_generator.state = state["env_rng"]

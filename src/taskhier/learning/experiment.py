@@ -20,6 +20,7 @@ from taskhier.learning.exploration import Boltzmann, EpsilonGreedy, Exploration
 from taskhier.learning.flat import FlatQLearner
 from taskhier.learning.hrl import HierarchicalLearner
 from taskhier.learning.problem import Problem
+from taskhier.learning.rates import Rate
 
 METHODS = ("maxq", "smdp", "flat")
 
@@ -35,7 +36,10 @@ class RunConfig:
     execution: str = "polling"
     steps: int = 50_000
     eval_every: int = 2_000
-    alpha: float = 0.25
+    alpha: float = 1.0
+    schedule: str = "visits"
+    decay_visits: float = 10.0
+    alpha_min: float = 0.0
     exploration: str = "epsilon"
     epsilon: float = 0.1
     temperature: float = 50.0
@@ -52,6 +56,11 @@ class RunConfig:
             raise ValueError(f"exploration must be epsilon or boltzmann, got {self.exploration!r}")
         if self.steps < 1 or self.eval_every < 1:
             raise ValueError("steps and eval_every must be at least 1")
+        self.make_rate()
+
+    def make_rate(self) -> Rate:
+        """The learning-rate schedule (checked when the configuration is made)."""
+        return Rate(self.alpha, self.schedule, self.decay_visits, self.alpha_min)
 
     def make_exploration(self) -> Exploration:
         if self.exploration == "boltzmann":
@@ -85,6 +94,18 @@ class RunResult:
                 return steps
         return None
 
+    def stays_within(self, optimum: float, tolerance: float) -> int | None:
+        """Primitive steps from which every later evaluation is within `tolerance` of the
+        optimum (for the rest of training); None when the last one is not."""
+        since = None
+        for steps, value in self.curve:
+            if value >= optimum - tolerance:
+                if since is None:
+                    since = steps
+            else:
+                since = None
+        return since
+
 
 ProblemFactory = Callable[[RunConfig], Problem]
 Progress = Callable[[int], None]
@@ -95,12 +116,13 @@ def build_learner(
 ) -> HierarchicalLearner | FlatQLearner:
     """The learner a configuration asks for, seeded."""
     exploration = config.make_exploration()
+    rate = config.make_rate()
     if config.method == "flat":
-        return FlatQLearner(problem, alpha=config.alpha, exploration=exploration, seed=seed)
+        return FlatQLearner(problem, rate=rate, exploration=exploration, seed=seed)
     return HierarchicalLearner(
         problem,
         method=config.method,
-        alpha=config.alpha,
+        rate=rate,
         exploration=exploration,
         all_states=config.all_states,
         seed=seed,
@@ -207,10 +229,18 @@ class Summary:
                 key = f"steps_to_within_{tolerance}{suffix}"
                 if target is None:
                     data[key] = None
+                    data[f"steps_to_stay_within_{tolerance}{suffix}"] = None
                     continue
                 reached = [r.first_within(target, tolerance) for r in self.runs]
                 data[key] = _median([s for s in reached if s is not None])
                 data[f"seeds_within_{tolerance}{suffix}"] = sum(s is not None for s in reached)
+                stays = [r.stays_within(target, tolerance) for r in self.runs]
+                data[f"steps_to_stay_within_{tolerance}{suffix}"] = _median(
+                    [s for s in stays if s is not None]
+                )
+                data[f"seeds_staying_within_{tolerance}{suffix}"] = sum(
+                    s is not None for s in stays
+                )
         return data
 
 

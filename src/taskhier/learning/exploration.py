@@ -9,6 +9,8 @@ from typing import Any, Protocol
 
 import numpy as np
 
+from taskhier.learning.tables import UNTRIED_LIMIT
+
 
 class Exploration(Protocol):
     """Chooses an index among candidate values; told when a module's subtask ends."""
@@ -23,7 +25,8 @@ class Exploration(Protocol):
 
 
 def greedy_index(values: Sequence[float]) -> int:
-    """Index of the largest value; ties go to the first (deterministic)."""
+    """Index of the largest value; ties go to the first (deterministic). An action never
+    tried reads as `tables.UNTRIED`, so it is the greedy one only when none was tried."""
     best = 0
     for i in range(1, len(values)):
         if values[i] > values[best]:
@@ -31,8 +34,17 @@ def greedy_index(values: Sequence[float]) -> int:
     return best
 
 
+def untried_index(values: Sequence[float]) -> int | None:
+    """The first action never tried, which exploration takes before weighing values."""
+    for i, value in enumerate(values):
+        if value <= UNTRIED_LIMIT:
+            return i
+    return None
+
+
 class EpsilonGreedy:
-    """With probability ε a uniformly random choice, otherwise the greedy one."""
+    """With probability ε a uniformly random choice, otherwise an action not yet tried in
+    this state, or else the greedy one."""
 
     def __init__(self, epsilon: float = 0.1) -> None:
         if not 0.0 <= epsilon <= 1.0:
@@ -42,7 +54,8 @@ class EpsilonGreedy:
     def pick(self, module: str, values: Sequence[float], rng: np.random.Generator) -> int:
         if rng.random() < self.epsilon:
             return int(rng.integers(len(values)))
-        return greedy_index(values)
+        untried = untried_index(values)
+        return greedy_index(values) if untried is None else untried
 
     def subtask_ended(self, module: str) -> None:
         """ε-greedy keeps no per-module schedule."""
@@ -56,7 +69,8 @@ class EpsilonGreedy:
 
 class Boltzmann:
     """Softmax over values at a temperature per module; each time a module's subtask ends its
-    temperature is multiplied by `decay`, down to `minimum` (then it is nearly greedy)."""
+    temperature is multiplied by `decay`, down to `minimum` (then it is nearly greedy).
+    An action not yet tried in the state is taken first."""
 
     def __init__(self, initial: float = 50.0, decay: float = 0.99, minimum: float = 0.05) -> None:
         if initial <= 0 or minimum <= 0 or not 0 < decay <= 1:
@@ -70,6 +84,9 @@ class Boltzmann:
         return self.temperatures.get(module, self.initial)
 
     def pick(self, module: str, values: Sequence[float], rng: np.random.Generator) -> int:
+        untried = untried_index(values)
+        if untried is not None:
+            return untried
         t = self.temperature(module)
         top = max(values)
         weights = [math.exp((v - top) / t) for v in values]

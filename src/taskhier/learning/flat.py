@@ -16,12 +16,14 @@ from taskhier.execution.instance import Instance
 from taskhier.learning.exploration import EpsilonGreedy, Exploration, greedy_index
 from taskhier.learning.graph import ActionRef, Context, compile_graph, is_learned
 from taskhier.learning.problem import Problem
+from taskhier.learning.rates import Rate
 from taskhier.learning.runner import Deciding, build_engine
-from taskhier.learning.tables import RowTable, ValueTable
+from taskhier.learning.tables import RowTable, ValueTable, known
 
 
 class FlatQLearner:
-    """One table Q(s, a) over the problem's flat module (all sensors, all primitives)."""
+    """One table Q(s, a) over the problem's flat module (all sensors, all primitives);
+    `alpha` is the learning rate, or `rate` its schedule per entry visit."""
 
     method = "flat"
 
@@ -32,13 +34,13 @@ class FlatQLearner:
         alpha: float = 0.25,
         exploration: Exploration | None = None,
         seed: int = 0,
+        rate: Rate | None = None,
     ) -> None:
         if problem.flat is None:
             raise ValueError(f"problem {problem.name!r} has no flat module for flat Q-learning")
-        if not 0 < alpha <= 1:
-            raise ValueError(f"alpha must be in (0, 1], got {alpha}")
+        self.rate = rate = rate or Rate(alpha)
         self.problem = problem
-        self.alpha = alpha
+        self.alpha = rate.alpha
         self.gamma = problem.gamma
         self.exploration: Exploration = exploration or EpsilonGreedy(0.1)
         self.rng = np.random.default_rng(seed)
@@ -51,13 +53,13 @@ class FlatQLearner:
                 f"flat module {problem.flat.name!r} may only take primitive or joint primitive "
                 "actions"
             )
-        self.table = RowTable("Q[flat]", [a.name for a in self.actions])
+        self.table = RowTable("Q[flat]", [a.name for a in self.actions], rate=rate)
         self.engine = build_engine(hierarchy, {problem.flat: Deciding(self.decide)})
         self.env = problem.make_env()
         self.env_seed = seed
         self.steps = 0
         self.episodes = 0
-        self._last: tuple[list[float], list[bool], int] | None = None
+        self._last: tuple[list[float], list[int], int] | None = None
         self._reward = 0.0
         self._flushing = False
         policy = problem.flat.policy
@@ -66,23 +68,19 @@ class FlatQLearner:
 
     def decide(self, inst: Instance) -> Any:
         """Learn from the last step, then pick the next action in the instance's state."""
-        values, written = self.table.row(inst.state)
+        values, visits = self.table.row(inst.state)
         last = self._last
         if last is not None:
-            self._update(last, self._reward + self.gamma * max(values))
+            self._update(last, self._reward + self.gamma * known(max(values)))
         if self._flushing:
             return self.actions[greedy_index(values)].action
         index = self.exploration.pick("flat", values, self.rng)
-        self._last = (values, written, index)
+        self._last = (values, visits, index)
         return self.actions[index].action
 
-    def _update(self, last: tuple[list[float], list[bool], int], target: float) -> None:
-        values, written, index = last
-        old = values[index]
-        values[index] = old + self.alpha * (target - old)
-        if not written[index]:
-            written[index] = True
-            self.table.written += 1
+    def _update(self, last: tuple[list[float], list[int], int], target: float) -> None:
+        values, visits, index = last
+        self.table.learn(values, visits, index, target)
         self._last = None
 
     def greedy(self, node: Any, ctx: Context, sensors: Mapping[str, Any]) -> ActionRef:

@@ -28,8 +28,9 @@ from taskhier.execution.instance import Instance
 from taskhier.learning.exploration import EpsilonGreedy, Exploration, greedy_index
 from taskhier.learning.graph import ActionRef, Call, Context, Node, compile_graph, is_learned
 from taskhier.learning.problem import NoAbstraction, Problem
+from taskhier.learning.rates import Rate
 from taskhier.learning.runner import EngineLearner, Slot
-from taskhier.learning.tables import ValueTable
+from taskhier.learning.tables import ValueTable, known
 
 METHODS = ("maxq", "smdp")
 _MISSING = object()
@@ -52,9 +53,10 @@ class _Store:
 class HierarchicalLearner(EngineLearner):
     """Learns the policies of the modules whose policy is a `LearnedPolicy`.
 
-    `method` is "maxq" or "smdp"; `alpha` the learning rate; `all_states` switches on
-    all-states updating (MAXQ only). Hand-coded modules in the same hierarchy keep their
-    policy, and MAXQ still learns their completion values (policy evaluation).
+    `method` is "maxq" or "smdp"; `alpha` the learning rate, or `rate` its schedule per
+    entry visit (which then overrides `alpha`); `all_states` switches on all-states
+    updating (MAXQ only). Hand-coded modules in the same hierarchy keep their policy, and
+    MAXQ still learns their completion values (policy evaluation).
     """
 
     def __init__(
@@ -66,23 +68,23 @@ class HierarchicalLearner(EngineLearner):
         exploration: Exploration | None = None,
         all_states: bool = True,
         seed: int = 0,
+        rate: Rate | None = None,
     ) -> None:
         if method not in METHODS:
             raise ValueError(f"method must be one of {', '.join(METHODS)}, got {method!r}")
-        if not 0 < alpha <= 1:
-            raise ValueError(f"alpha must be in (0, 1], got {alpha}")
+        self.rate = rate = rate or Rate(alpha)
         self.method = method
         self.smdp = method == "smdp"
-        self.alpha = alpha
+        self.alpha = rate.alpha
         self.gamma = problem.gamma
         self.all_states = all_states and method == "maxq"
         self.nodes = compile_graph(problem.hierarchy, is_learned)
         self.root = self.nodes[problem.hierarchy.root.name]
         self.abstraction = problem.abstraction if method == "maxq" else NoAbstraction()
-        self.completion = {n: ValueTable(f"C[{n}]") for n in self.nodes}
-        self.internal = {n: ValueTable(f"C~[{n}]") for n in problem.pseudo_rewards}
-        self.leaves = {n: ValueTable(f"V[{n}]") for n in self.nodes}
-        self.q = {n: ValueTable(f"Q[{n}]") for n in self.nodes}
+        self.completion = {n: ValueTable(f"C[{n}]", rate=rate) for n in self.nodes}
+        self.internal = {n: ValueTable(f"C~[{n}]", rate=rate) for n in problem.pseudo_rewards}
+        self.leaves = {n: ValueTable(f"V[{n}]", rate=rate) for n in self.nodes}
+        self.q = {n: ValueTable(f"Q[{n}]", rate=rate) for n in self.nodes}
         for name, node in self.nodes.items():
             node.store = _Store(
                 self.completion[name], self.internal.get(name), self.leaves[name], self.q[name]
@@ -245,15 +247,17 @@ class HierarchicalLearner(EngineLearner):
             best = max(self._leaf_values(call, refs, state, False))
         else:
             best = max(self._qvalue(call, r, state, False) for r in refs)
+        best = known(best)
         call.value_view, call.value_version, call.value = self.view, node.version, best
         return best
 
     def _greedy(self, call: Call, state: Any) -> tuple[ActionRef, float]:
-        """The greedy action (internal values) and its internal value."""
+        """The greedy action (internal values, an untried action only when none was tried)
+        and its internal value (0 when nothing was tried)."""
         refs = self._options(call, state)
         values = self._internal_values(call, refs, state)
         index = greedy_index(values)
-        return refs[index], values[index]
+        return refs[index], known(values[index])
 
     def _options(self, call: Call, state: Any) -> list[ActionRef]:
         """What the module may do: its exit action when an exit with an action holds
@@ -473,7 +477,7 @@ class HierarchicalLearner(EngineLearner):
             reward, steps = slot.reward, 1
             if not self.smdp:
                 leaf = self._keys(slot.call, ref, slot.pending_state)[1]
-                if node.store.leaves.update(leaf, reward, self.alpha):
+                if node.store.leaves.update(leaf, reward):
                     self._changed(node)
         if after is _MISSING:
             after = self._state(node)
@@ -500,9 +504,11 @@ class HierarchicalLearner(EngineLearner):
         if self.smdp:
             future = 0.0
             if not ended:
-                future = max(self._qvalue(call, r, after, True) for r in self._options(call, after))
+                future = known(
+                    max(self._qvalue(call, r, after, True) for r in self._options(call, after))
+                )
             key = self._keys(call, ref, seq[0])[0]
-            if node.store.q.update(key, reward + gamma**steps * future, self.alpha):
+            if node.store.q.update(key, reward + gamma**steps * future):
                 self._changed(node)
             return
         store: _Store = node.store
@@ -513,16 +519,16 @@ class HierarchicalLearner(EngineLearner):
         else:
             best, internal = self._greedy(call, after)
             same = not store.internal
-            external = internal if same else self._qvalue(call, best, after, False)
+            external = internal if same else known(self._qvalue(call, best, after, False))
         starts = list(enumerate(reversed(seq), 1)) if self.all_states else [(steps, seq[0])]
         table = store.completion
         inner = store.internal
         changed = inner is not None and not inner
         for n, state in starts:
             key = self._keys(call, ref, state)[0]
-            changed |= table.update(key, gamma**n * external, self.alpha)
+            changed |= table.update(key, gamma**n * external)
             if inner is not None:
-                changed |= inner.update(key, gamma**n * internal, self.alpha)
+                changed |= inner.update(key, gamma**n * internal)
         if changed:
             self._changed(node)
 

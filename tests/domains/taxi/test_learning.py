@@ -5,7 +5,7 @@ import pytest
 from taskhier.domains.taxi import build_taxi, taxi_problem
 from taskhier.domains.taxi.env import IN_TAXI, LANDMARKS, decode, start_states, variant
 from taskhier.domains.taxi.model import optimal_mean_return
-from taskhier.learning import HierarchicalLearner, evaluate
+from taskhier.learning import HierarchicalLearner, RunConfig, evaluate, train
 
 
 def test_maxq_with_abstraction_reaches_the_dry_optimum() -> None:
@@ -17,6 +17,15 @@ def test_maxq_with_abstraction_reaches_the_dry_optimum() -> None:
     assert result.exact
     assert result.mean == pytest.approx(optimal_mean_return("dry"), abs=0.1)
     assert sum(learner.stored_values().values()) < 600, "abstraction keeps tables small"
+
+
+def test_maxq_on_the_default_schedule_stays_at_the_dry_optimum_once_there() -> None:
+    config = RunConfig("taxi", "dry", "maxq", steps=30_000, eval_every=3_000)
+    run = train(config, taxi_problem("dry"), seed=2)
+    optimum = optimal_mean_return("dry")
+    since = run.stays_within(optimum, 0.1)
+    assert since is not None and since <= 15_000, run.curve
+    assert all(value == pytest.approx(optimum) for steps, value in run.curve if steps >= since)
 
 
 def test_the_hierarchy_matches_dietterichs() -> None:
