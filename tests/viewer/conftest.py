@@ -57,6 +57,12 @@ class Tab:
         self.page.wait_for_function("window.taskhierViewer !== undefined")
         return self.page
 
+    def open_url(self, url: str) -> Any:
+        """Open a served page (the live monitor) and wait for its viewer."""
+        self.page.goto(url)
+        self.page.wait_for_function("window.taskhierViewer !== undefined")
+        return self.page
+
     def viewer(self, call: str) -> Any:
         """Evaluate ``window.taskhierViewer.<call>`` in the page."""
         return self.page.evaluate(f"window.taskhierViewer.{call}")

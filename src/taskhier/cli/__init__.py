@@ -13,7 +13,18 @@ import sys
 from collections.abc import Sequence
 
 from taskhier import __version__
-from taskhier.cli import episode, fourroom, graph, learn, replay, show, soccer, solve, tree
+from taskhier.cli import (
+    episode,
+    fourroom,
+    graph,
+    learn,
+    monitor,
+    replay,
+    show,
+    soccer,
+    solve,
+    tree,
+)
 from taskhier.parallel import JobError, ParallelError
 
 #: Exit status after Ctrl-C (128 + SIGINT), as shells report it.
@@ -42,7 +53,7 @@ def build_parser() -> argparse.ArgumentParser:
     )
     parser.add_argument("--version", action="version", version=f"taskhier {__version__}")
     commands = parser.add_subparsers(dest="command", required=True, metavar="COMMAND")
-    for command in (fourroom, episode, graph, show, learn, solve, soccer, tree, replay):
+    for command in (fourroom, episode, graph, show, learn, solve, soccer, tree, replay, monitor):
         command.add(commands)
     return parser
 

@@ -267,7 +267,7 @@ def _run_in_process(args: argparse.Namespace, rules: Any) -> int:
 
         render(worlds[0], args.picture)
         data["picture"] = str(args.picture)
-    _report(args, result, data, interrupted, "", message_rows(result))
+    report(args, result, data, interrupted, "", message_rows(result))
     return 130 if interrupted else 0
 
 
@@ -293,14 +293,14 @@ def _run_processes(args: argparse.Namespace, rules: Any) -> int:
         except MatchInterrupted as stop:
             data = stop.result.to_json()
             data.update(seed=args.seed, team_a=args.team_a, team_b=args.team_b, processes=True)
-            _report(args, stop.result, data, True, ", one process per robot")
+            report(args, stop.result, data, True, ", one process per robot")
             return 130
     data = outcome.to_json()
     data.update(seed=args.seed, team_a=args.team_a, team_b=args.team_b, processes=True)
     failures = ", ".join(f"{r} ({why} at {t} s)" for r, t, why in data["failures"]) or "none"
     extra = [("failed robot processes", failures), *message_rows(outcome.match)]
     extra += udp_rows(outcome)
-    _report(args, outcome.match, data, False, ", one process per robot", extra)
+    report(args, outcome.match, data, False, ", one process per robot", extra)
     return 0
 
 
@@ -308,6 +308,14 @@ def record_rate(args: argparse.Namespace) -> float:
     """The --record-rate given, or the default."""
     rate: float | None = getattr(args, "record_rate", None)
     return DEFAULT_RECORD_RATE if rate is None else rate
+
+
+def traced_names(args: argparse.Namespace) -> tuple[str, ...]:
+    """The robots whose trees a trace holds: the first runswift2010 team's (A before B)."""
+    for label, name in (("A", args.team_a), ("B", args.team_b)):
+        if name in HIERARCHY_TEAMS:
+            return tuple(f"{label}{player}" for player in (1, 2, 3))
+    return ()
 
 
 def team_names(args: argparse.Namespace) -> dict[str, str]:
@@ -324,7 +332,7 @@ def message_rows(result: MatchResult) -> list[tuple[str, str]]:
     ]
 
 
-def _report(
+def report(
     args: argparse.Namespace,
     result: MatchResult,
     data: dict[str, Any],

@@ -4,8 +4,9 @@
  * colours, goals, frames [[t, ball_x, ball_y, poses, statuses, beliefs, game]] in mm and
  * mrad, events [[t, text]], trees {table, robots: {name: [[frame, tree]]}, graphs}.
  * Drawn in SVG in field metres (y up on screen). Clicking a robot shows its tree.
- * window.taskhierSoccer.push(frame) / .event(e) / .tree(name, nodes) feed a live page (the
- * monitor): each pushed frame is drawn as it comes when the last frame was on screen.
+ * window.taskhierSoccer.push(frame) / .event(e) / .tree(name, table) feed a live page (the
+ * monitor, through window.taskhierLive and live.js): each pushed frame is drawn as it
+ * comes when the last frame was on screen.
  */
 "use strict";
 
@@ -19,7 +20,7 @@
   const trees = d.trees || { table: { nodes: [], trees: [] }, robots: {}, graphs: {} };
   const STATUS = { u: "up", f: "fallen", g: "getting_up", p: "penalised", l: "limp" };
   const SURE = ["lost", "uncertain", "localised"];
-  let showBeliefs = frames.some((f) => f[5].some((b) => b !== null));
+  let showBeliefs = Boolean(d.live) || frames.some((f) => f[5].some((b) => b !== null));
   const parts = {};
   let ballMark = null;
   let svg = null;
@@ -223,6 +224,13 @@
   player.addToggle("th-beliefs", "beliefs (localiser pose, ball estimate)", showBeliefs, (on) => {
     showBeliefs = on;
   });
+
+  window.taskhierLive = (message) => {
+    const soccer = window.taskhierSoccer;
+    if (message.kind === "frame") soccer.push(message.frame);
+    else if (message.kind === "event") soccer.event(message.event);
+    else if (message.kind === "tree") soccer.tree(message.robot, message.table);
+  };
 
   window.taskhierSoccer = {
     push(f) {

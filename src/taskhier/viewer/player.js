@@ -29,7 +29,7 @@
  *   player.stage         the element to draw in
  *   player.tick()        the frame shown;  player.setTick(i) shows frame i (clamped)
  *   player.grow(n)       there are now n frames (live monitor); if the last frame was shown,
- *                        the new last one is shown
+ *                        the new last one is shown (drawn once for a burst of grows)
  *   player.select(key)   show key's tree and graph (null: none)
  *   player.addToggle(id, label, checked, onChange(checked)) a checkbox in the controls
  *   player.play(), player.pause(), player.playing()
@@ -142,6 +142,7 @@ const Player = (() => {
     let timer = null;
     let speed = spec.speed || 1;
     let origin = null;
+    let pending = null;
     ui.speed.value = String(speed);
     if (spec.setup) spec.setup(ui.stage);
 
@@ -253,7 +254,12 @@ const Player = (() => {
         const follow = current >= frames - 1;
         frames = Math.max(frames, n | 0);
         if (follow) current = Math.max(0, frames - 1);
-        draw();
+        if (pending === null) {
+          pending = setTimeout(() => {
+            pending = null;
+            draw();
+          }, 0);
+        }
       },
       select(key) {
         selected = key;

@@ -146,13 +146,18 @@ def tree_data(
         name: [[index, table.add(record)] for index, record in sorted(kept.items())]
         for name, kept in latest.items()
     }
-    graphs = {}
-    if robots:
-        from taskhier.domains.soccer.runswift import build_hierarchy
+    return {"table": table.data(), "robots": robots, "graphs": graphs(header, robots)}
 
-        players = {r.name: r.player for r in header.robots}
-        graphs = {name: task_graph(build_hierarchy((players[name],))) for name in robots}
-    return {"table": table.data(), "robots": robots, "graphs": graphs}
+
+def graphs(header: Header, robots: Iterable[str]) -> dict[str, list[dict[str, str]]]:
+    """The task graph of each of `robots` (rUNSWift robots: its own player branch)."""
+    wanted = list(robots)
+    if not wanted:
+        return {}
+    from taskhier.domains.soccer.runswift import build_hierarchy
+
+    players = {r.name: r.player for r in header.robots}
+    return {name: task_graph(build_hierarchy((players[name],))) for name in wanted}
 
 
 def page_data(record: MatchRecord, trace: Iterable[TickRecord] | None = None) -> dict[str, Any]:

@@ -14,7 +14,7 @@ from typing import Any
 
 from taskhier.core.hierarchy import Hierarchy
 from taskhier.core.module import Module
-from taskhier.execution.trace import TickRecord
+from taskhier.execution.trace import TickRecord, jsonable
 
 #: A block is shown cut to this many characters, its numbers to this many decimals.
 BLOCK_TEXT = 80
@@ -40,7 +40,7 @@ def _short(value: Any) -> str | None:
     if isinstance(value, str):
         text = value
     else:
-        text = json.dumps(_rounded(value), separators=(",", ":"), default=str)
+        text = json.dumps(_rounded(jsonable(value)), separators=(",", ":"), default=str)
     return text if len(text) <= BLOCK_TEXT else text[: BLOCK_TEXT - 1] + "…"
 
 

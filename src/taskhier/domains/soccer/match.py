@@ -11,7 +11,7 @@ import time
 from collections import Counter
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field, replace
-from typing import IO, Any, Protocol, runtime_checkable
+from typing import Any, Protocol, runtime_checkable
 
 from taskhier.domains.soccer.comms import (
     DeliveryModel,
@@ -23,7 +23,14 @@ from taskhier.domains.soccer.comms import (
 )
 from taskhier.domains.soccer.gamecontroller.controller import MatchRules
 from taskhier.domains.soccer.gamecontroller.protocol import GameState
-from taskhier.domains.soccer.record import DEFAULT_RATE, Belief, Beliefs, Recorder, belief_of
+from taskhier.domains.soccer.record import (
+    DEFAULT_RATE,
+    Belief,
+    Beliefs,
+    Recorder,
+    Sink,
+    belief_of,
+)
 from taskhier.domains.soccer.sim.interface import Controller, JointCommand, SensorFrame
 from taskhier.domains.soccer.sim.profile import WorldProfile
 from taskhier.domains.soccer.sim.world import World
@@ -112,7 +119,7 @@ def play_match(
     *,
     rules: MatchRules | None = None,
     seed: int = 0,
-    record: IO[str] | None = None,
+    record: Sink | None = None,
     on_tick: Callable[[World], None] | None = None,
     profile: str | WorldProfile = "realistic",
     comms: DeliveryModel | None = None,
@@ -229,7 +236,7 @@ def run_match(
     world: World,
     decide: Decide,
     *,
-    record: IO[str] | None = None,
+    record: Sink | None = None,
     on_tick: Callable[[World], None] | None = None,
     comms: DeliveryModel | None = None,
     disturbances: Disturber | None = None,

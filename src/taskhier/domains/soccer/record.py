@@ -23,7 +23,7 @@ import math
 from collections.abc import Callable, Mapping
 from dataclasses import asdict, dataclass, field
 from pathlib import Path
-from typing import IO, TYPE_CHECKING, Any, Protocol, runtime_checkable
+from typing import TYPE_CHECKING, Any, Protocol, runtime_checkable
 
 from taskhier.domains.soccer.sim.interface import TICK
 
@@ -191,7 +191,14 @@ class MatchRecord:
         return [r for r in self.rows if isinstance(r, StateRow)]
 
 
-def _line(out: IO[str], data: Mapping[str, Any]) -> None:
+class Sink(Protocol):
+    """Where a record is written: a text file, or anything with ``write`` (the live
+    monitor's `viewer.monitor.MatchFeed`)."""
+
+    def write(self, text: str, /) -> Any: ...
+
+
+def _line(out: Sink, data: Mapping[str, Any]) -> None:
     out.write(json.dumps(data, separators=(",", ":")) + "\n")
 
 
@@ -249,7 +256,7 @@ class Recorder:
 
     def __init__(
         self,
-        out: IO[str],
+        out: Sink,
         world: World,
         *,
         rate: float = DEFAULT_RATE,
@@ -507,6 +514,34 @@ def _row(fields: _Fields, data: Any, robots: tuple[str, ...], version: int) -> R
     return StateRow(t, ball, poses, game, beliefs)
 
 
+class LineReader:
+    """Reads a record line by line as it is written (the live monitor follows one so):
+    `feed` the first line gives the `Header`, each further one its `Row`. Faults are
+    `RecordError`s naming `source` and the line number."""
+
+    def __init__(self, source: str | Path = "<stream>") -> None:
+        self.source = Path(source)
+        self.header: Header | None = None
+        self.number = 0
+        self._names: tuple[str, ...] = ()
+
+    def feed(self, line: str) -> Header | Row | None:
+        """The header or the row on `line` (None for a blank line)."""
+        self.number += 1
+        if not line.strip():
+            return None
+        fields = _Fields(self.source, self.number)
+        try:
+            data = json.loads(line)
+        except (ValueError, RecursionError) as error:  # JSON syntax, or absurd numbers/nesting
+            raise fields.fail("line", f"not JSON ({error})") from None
+        if self.header is None:
+            self.header = _header(fields, data)
+            self._names = tuple(r.name for r in self.header.robots)
+            return self.header
+        return _row(fields, data, self._names, self.header.version)
+
+
 def read_record(path: str | Path) -> MatchRecord:
     """Read a match record written by `taskhier soccer --record`, checking every field.
 
@@ -517,22 +552,12 @@ def read_record(path: str | Path) -> MatchRecord:
         text = source.read_text(encoding="utf-8")
     except (OSError, UnicodeDecodeError) as error:
         raise RecordError(source, 0, "file", f"cannot be read ({error})") from None
-    header: Header | None = None
-    names: tuple[str, ...] = ()
+    reader = LineReader(source)
     rows: list[Row] = []
-    for number, line in enumerate(text.splitlines(), 1):
-        if not line.strip():
-            continue
-        fields = _Fields(source, number)
-        try:
-            data = json.loads(line)
-        except (ValueError, RecursionError) as error:  # JSON syntax, or absurd numbers/nesting
-            raise fields.fail("line", f"not JSON ({error})") from None
-        if header is None:
-            header = _header(fields, data)
-            names = tuple(r.name for r in header.robots)
-        else:
-            rows.append(_row(fields, data, names, header.version))
-    if header is None:
+    for line in text.splitlines():
+        item = reader.feed(line)
+        if item is not None and not isinstance(item, Header):
+            rows.append(item)
+    if reader.header is None:
         raise RecordError(source, 0, "header", "the file is empty")
-    return MatchRecord(header, tuple(rows))
+    return MatchRecord(reader.header, tuple(rows))

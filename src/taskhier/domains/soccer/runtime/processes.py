@@ -31,7 +31,7 @@ import socket
 import time
 from collections.abc import Mapping
 from dataclasses import dataclass, field
-from typing import IO, Any
+from typing import Any
 
 import zmq
 
@@ -40,7 +40,7 @@ from taskhier.domains.soccer.gamecontroller.controller import MatchRules
 from taskhier.domains.soccer.gamecontroller.protocol import ReturnData, ReturnMessage
 from taskhier.domains.soccer.gamecontroller.receiver import send_return
 from taskhier.domains.soccer.match import TEAMS, MatchResult, Talker, TeamFactory, run_match
-from taskhier.domains.soccer.record import DEFAULT_RATE
+from taskhier.domains.soccer.record import DEFAULT_RATE, Sink
 from taskhier.domains.soccer.runtime.child import (
     connect_to_parent,
     inject,
@@ -222,7 +222,7 @@ def play_match_processes(
     *,
     rules: MatchRules | None = None,
     seed: int = 0,
-    record: IO[str] | None = None,
+    record: Sink | None = None,
     realtime: bool = False,
     stall_timeout: float = 2.0,
     startup_timeout: float = 60.0,
