@@ -19,9 +19,13 @@ from taskhier.domains.episode_record import Grid, Header, Step
 from taskhier.execution.engine import Engine, Mode
 from taskhier.execution.trace import TickRecord
 
-#: The learning rate `Learned.train` uses per domain: the four-room house's is that of its
-#: benchmark (BENCHMARKS.md, figure 3); taxi keeps `RunConfig`'s.
-ALPHA = {"fourroom": 0.5, "taxi": 0.25}
+#: What `Learned.train` sets beside `RunConfig`'s defaults, per domain: the four-room house
+#: learns at its benchmark's constant rate (BENCHMARKS.md, figure 3), with which 20 k steps
+#: give a good policy; taxi keeps the defaults.
+SETTINGS: dict[str, dict[str, Any]] = {
+    "fourroom": {"alpha": 0.5, "schedule": "constant"},
+    "taxi": {},
+}
 #: Names of the four-room moves by effector value, joined as "right+up".
 _MOVE_NAMES = {("x", -1): "left", ("x", 1): "right", ("y", -1): "down", ("y", 1): "up"}
 
@@ -242,7 +246,7 @@ class Learned:
         )
 
         config = RunConfig(
-            domain=domain, variant=variant, method="maxq", steps=steps, alpha=ALPHA[domain]
+            domain=domain, variant=variant, method="maxq", steps=steps, **SETTINGS[domain]
         )
         problem = DOMAINS[domain].require_learnable(domain)(variant, config.abstraction)
         learner = build_learner(config, problem, seed)
