@@ -90,7 +90,10 @@ def test_a_checkpoint_gives_the_heat_map_per_passenger_and_destination(tmp_path:
     learned = Learned.train("taxi", "dry", 8000, 0, checkpoint)
     record = tmp_path / "taxi.jsonl"
     steps = taxi_record(record, learned)
-    heat = episode_data(record, None, checkpoint)["heat"]
+    data = episode_data(record, None, checkpoint)
+    heat = data["heat"]
+    graph = [n["path"] for n in data["graph"]]
+    assert graph[:3] == ["Root", "Root/Get", "Root/Get/Navigate"] and "Root/Put" in graph
     for row, step in enumerate(steps):
         key = heat["context"][row]
         assert key == f"{step.passenger},{step.destination}"

@@ -235,7 +235,7 @@ class Learned:
     @classmethod
     def train(cls, domain: str, variant: str, steps: int, seed: int, path: Path) -> Learned:
         """Learn with MAXQ-Q for `steps` primitive steps and save the learner's state to
-        `path` (a checkpoint `load` and `taskhier learn --resume` read)."""
+        `path`, as a checkpoint with that seed in progress (which `load` reads)."""
         from taskhier.domains.learning_domains import DOMAINS
         from taskhier.learning.checkpoint import learner_state
         from taskhier.learning.experiment import (
