@@ -1,0 +1,33 @@
+import json
+import subprocess
+import sys
+from pathlib import Path
+
+from tests.domains.soccer.learned.test_distil import learner_kicking_right_of_centre
+
+COMMAND = [sys.executable, "-m", "taskhier.domains.soccer.learned"]
+
+
+def run(*args: str) -> subprocess.CompletedProcess[str]:
+    return subprocess.run([*COMMAND, *args], capture_output=True, text=True, timeout=300)
+
+
+def test_train_writes_a_checkpoint_and_will_not_overwrite_it(tmp_path: Path) -> None:
+    path = tmp_path / "kick.json"
+    done = run("train", "--steps", "600", "--checkpoint", str(path), "--json")
+    assert done.returncode == 0, done.stderr
+    out = json.loads(done.stdout)
+    assert out["ticks"] >= 600 and out["episodes"] >= 1 and out["checkpoint"] == str(path)
+    assert json.loads(path.read_text())["ticks"] == out["ticks"]
+    again = run("train", "--steps", "600", "--checkpoint", str(path))
+    assert again.returncode == 2 and "--checkpoint" in again.stderr and "--resume" in again.stderr
+
+
+def test_distil_prints_and_writes_the_tree_in_the_text_form(tmp_path: Path) -> None:
+    path, tree = tmp_path / "kick.json", tmp_path / "tree.txt"
+    learner_kicking_right_of_centre().save(path)
+    done = run("distil", str(path), "--out", str(tree), "--json")
+    assert done.returncode == 0, done.stderr
+    out = json.loads(done.stdout)
+    assert out["agreement"] > 0.9 and "kick(R)" in out["tree"]
+    assert tree.read_text().strip() == out["tree"].strip()
