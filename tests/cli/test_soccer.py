@@ -5,6 +5,8 @@ import os
 from collections.abc import Callable
 from pathlib import Path
 
+import pytest
+
 from taskhier.domains.soccer.record import StateRow, read_record
 from tests.cli.helpers import INTERRUPTED, interrupt, refused, taskhier
 
@@ -94,3 +96,38 @@ def test_ctrl_c_with_one_process_per_robot_leaves_no_process(tmp_path: Path) -> 
     last_state = read_record(record).states()[-1]
     assert result["interrupted"] is True
     assert result["simulated_seconds"] >= last_state.t > 1, "the score covers what was recorded"
+
+
+def test_a_gif_of_a_stretch_and_a_picture_with_a_legend(tmp_path: Path) -> None:
+    from PIL import Image
+
+    gif, picture = tmp_path / "stretch.gif", tmp_path / "end.png"
+    done = taskhier(
+        "soccer", *TINY, "--json", "--gif", "0.5", "1.5", "--gif-file", str(gif),
+        "--picture", str(picture),
+    )  # fmt: skip
+    assert done.returncode == 0, done.stderr
+    assert json.loads(done.stdout)["gif"] == str(gif)
+    with Image.open(gif) as frames:
+        assert frames.n_frames == 11, "10 frames a second from 0.5 s to 1.5 s"
+    assert picture.read_bytes()[:4] == b"\x89PNG"
+    refused("soccer", "--gif", "2", "1", says="--gif 2 1: FROM must come before TO")
+    refused("soccer", "--gif-file", "x.gif", says="--gif-file: needs --gif FROM TO")
+    refused("soccer", "--gif", "0", "1", "--gif-file", "x.png", says="--gif-file x.png")
+    refused("soccer", "--processes", "--gif", "0", "1", says="--gif: not with --processes")
+
+
+def test_the_record_rate_sets_the_state_rows(tmp_path: Path) -> None:
+    from taskhier.cli.soccer import DEFAULT_RECORD_RATE
+    from taskhier.domains.soccer.record import DEFAULT_RATE
+
+    assert DEFAULT_RECORD_RATE == DEFAULT_RATE
+    record = tmp_path / "match.jsonl"
+    done = taskhier("soccer", *TINY, "--record", str(record), "--record-rate", "20")
+    assert done.returncode == 0, done.stderr
+    match = read_record(record)
+    assert match.header.rate == 20.0 and match.header.teams == {"A": "simple", "B": "simple"}
+    times = [s.t for s in match.states()]
+    assert times[1] - times[0] == pytest.approx(0.05)
+    refused("soccer", "--record-rate", "5", says="--record-rate: needs --record")
+    refused("soccer", "--record", str(record), "--record-rate", "101", says="--record-rate")

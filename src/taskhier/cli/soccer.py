@@ -6,6 +6,7 @@ from __future__ import annotations
 import argparse
 import contextlib
 import json
+import math
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
@@ -33,6 +34,9 @@ DEFAULT_TRACE_EVERY = 10
 #: The record's default rate (Hz): `record.DEFAULT_RATE`, named here so that the parser
 #: need not load the simulator (a test keeps the two equal).
 DEFAULT_RECORD_RATE = 1.0
+#: Where --gif writes by default, and its frames a second.
+DEFAULT_GIF = Path("match.gif")
+GIF_FPS = 10
 #: The record is written line by line: it can be followed as it grows (tail -f), and what
 #: stands in it at Ctrl-C is whole lines.
 LINES = 1
@@ -146,7 +150,22 @@ def add(commands: Any) -> None:
         "--picture",
         type=Path,
         metavar="FILE.png",
-        help="write a top-down picture of the final moment (.png, .svg or .pdf; in-process)",
+        help="write a top-down picture of the final moment (.png, .svg or .pdf; in-process), "
+        "with a legend: team colours and the direction each attacks",
+    )
+    soccer.add_argument(
+        "--gif",
+        type=number(0.0),
+        nargs=2,
+        metavar=("FROM", "TO"),
+        help="write an animated GIF (10 frames a second) of the match from FROM to TO "
+        "simulated seconds (t as `taskhier replay` shows it) to --gif-file (in-process)",
+    )
+    soccer.add_argument(
+        "--gif-file",
+        type=Path,
+        metavar="FILE.gif",
+        help=f"with --gif: where to write it (default: {DEFAULT_GIF})",
     )
     soccer.add_argument("--json", action="store_true", help="print the result as one JSON object")
     soccer.set_defaults(handler=run)
@@ -162,13 +181,19 @@ def _check(args: argparse.Namespace) -> None:
         "not with --processes (in-process only)",
         "--trace",
         "--picture",
+        "--gif",
     )
+    refuse(args, args.gif is not None, "needs --gif FROM TO", "--gif-file")
+    if args.gif is not None and args.gif[0] >= args.gif[1]:
+        raise ValueError(f"--gif {args.gif[0]:g} {args.gif[1]:g}: FROM must come before TO")
     refuse(args, args.trace is not None, "needs --trace FILE.jsonl", "--trace-every")
     refuse(args, args.record is not None, "needs --record FILE.jsonl", "--record-rate")
     refuse(args, bool(hierarchies), "applies to a runswift2010 team only", "--mode", "--trace")
     check_output(args.record, "--record", JSON_LINES)
     check_output(args.trace, "--trace", JSON_LINES)
     check_output(args.picture, "--picture", PICTURES)
+    if args.gif is not None:
+        check_output(args.gif_file or DEFAULT_GIF, "--gif-file", (".gif",))
 
 
 def run(args: argparse.Namespace) -> int:
@@ -213,6 +238,11 @@ def _run_in_process(args: argparse.Namespace, rules: Any) -> int:
     every = args.trace_every or DEFAULT_TRACE_EVERY
     sides: list[RunswiftTeam] = []
     worlds: list[World] = []
+    scenes: list[Any] = []
+    if args.gif is not None:
+        from taskhier.domains.soccer.sim.render import scene_of
+    start, end = args.gif if args.gif is not None else (math.inf, -math.inf)
+    gif_every = round(100 / GIF_FPS)
     interrupted = False
     trace = TraceWriter(args.trace) if args.trace is not None else None
     try:
@@ -233,6 +263,8 @@ def _run_in_process(args: argparse.Namespace, rules: Any) -> int:
                         played = world.gc.half * rules.half_seconds - world.gc.secs_remaining
                         score = world.score()
                         bar.set(played, score=f"A {score['A']} : {score['B']} B")
+                    if start <= world.time <= end and round(world.time * 100) % gif_every == 0:
+                        scenes.append(scene_of(world, team_names(args)))
                     if trace is not None and sides:
                         for _, robot in sorted(sides[0].robots.items()):
                             if robot.engine.tick_no % every == 0:
@@ -265,8 +297,13 @@ def _run_in_process(args: argparse.Namespace, rules: Any) -> int:
     if args.picture is not None and worlds:
         from taskhier.domains.soccer.sim.render import render
 
-        render(worlds[0], args.picture)
+        render(worlds[0], args.picture, teams=team_names(args))
         data["picture"] = str(args.picture)
+    if scenes:
+        from taskhier.domains.soccer.sim.render import write_gif
+
+        gif = write_gif(scenes, args.gif_file or DEFAULT_GIF, fps=GIF_FPS)
+        data["gif"] = str(gif)
     report(args, result, data, interrupted, "", message_rows(result))
     return 130 if interrupted else 0
 
