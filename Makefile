@@ -4,7 +4,7 @@ VENV := .venv
 BIN := $(VENV)/bin
 STAMP := $(VENV)/.installed
 
-.PHONY: run test install lint typecheck bench clean
+.PHONY: run test install lint typecheck bench screenshots clean
 
 $(STAMP): pyproject.toml
 	$(PYTHON) -m venv $(VENV)
@@ -22,7 +22,9 @@ run: $(STAMP)
 	@echo "== a short SPL 2010 match (2 x 60 s): the rUNSWift hierarchy against the simple team =="
 	$(BIN)/taskhier soccer --team-a runswift2010 --team-b simple --half-seconds 60 \
 		--ready-seconds 10 --set-seconds 2 --seed 1 --picture match.png \
-		--trace match-trees.jsonl --trace-every 50
+		--trace match-trees.jsonl --trace-every 50 --record match.jsonl --record-rate 10
+	@echo "== the match as one HTML page: open match.html in a browser, click a robot =="
+	$(BIN)/taskhier replay match.jsonl --trace match-trees.jsonl -o match.html
 	@echo "== robot 2's execution tree 30 s into the match, game controller to leg motors =="
 	$(BIN)/taskhier tree match-trees.jsonl --robot 2 --at 30
 
@@ -35,6 +37,10 @@ typecheck: $(STAMP)
 
 test: $(STAMP) lint typecheck
 	$(BIN)/pytest
+
+# The viewer's browser tests (Debian's chromium, headless) also write docs/images/*.png.
+screenshots: $(STAMP)
+	$(BIN)/pytest -q tests/viewer
 
 bench: $(STAMP)
 	$(BIN)/python benchmarks/tick_overhead.py
