@@ -10,4 +10,5 @@ VARIANTS: dict[str, tuple[str, ...]] = {
     "fourroom": ("concurrent-all", "concurrent-any", "concurrent-continue", "sequential"),
     "twotaxi": ("dry", "dietterich"),
     "twoagent": ("default",),
+    "soccer-striker": ("kick",),
 }

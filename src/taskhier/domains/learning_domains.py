@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import math
 from collections.abc import Callable
 from dataclasses import dataclass
 
@@ -50,6 +51,14 @@ def _fourroom_notes(variant: str) -> str:
     return f"best within the hierarchy: {best:.3f}"
 
 
+def _soccer_striker(variant: str, abstraction: bool) -> Problem:
+    raise ValueError(
+        "soccer-striker is a simulator sub-task learned by its own SMDP-Q path: `taskhier "
+        "learn soccer-striker --method smdp` once cli/learn.py dispatches it, or `python -m "
+        "taskhier.domains.soccer.learned train` (docs/learning-soccer.md)"
+    )
+
+
 DOMAINS: dict[str, LearningDomain] = {
     "taxi": LearningDomain(
         tuple(VARIANTS),
@@ -76,5 +85,11 @@ DOMAINS: dict[str, LearningDomain] = {
         lambda v, a: twoagent_problem(),
         lambda v: float(twoagent_problem().optimum or 0.0),
         lambda v: "sum of the agents' optima",
+    ),
+    "soccer-striker": LearningDomain(
+        ("kick",),
+        _soccer_striker,
+        lambda v: math.nan,
+        lambda v: "the Striker's kick decision in the simulator: no exact optimum",
     ),
 }

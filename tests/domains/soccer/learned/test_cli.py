@@ -1,8 +1,12 @@
+import argparse
 import json
 import subprocess
 import sys
 from pathlib import Path
 
+import pytest
+
+from taskhier.domains.soccer.learned.cli import learn
 from tests.domains.soccer.learned.test_distil import learner_kicking_right_of_centre
 
 COMMAND = [sys.executable, "-m", "taskhier.domains.soccer.learned"]
@@ -31,3 +35,23 @@ def test_distil_prints_and_writes_the_tree_in_the_text_form(tmp_path: Path) -> N
     out = json.loads(done.stdout)
     assert out["agreement"] > 0.9 and "kick(R)" in out["tree"]
     assert tree.read_text().strip() == out["tree"].strip()
+
+
+def test_learn_takes_the_options_of_taskhier_learn(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    """What `taskhier learn soccer-striker` hands over: its own Namespace, alpha and epsilon
+    unset, no --save-every or --kick-prior; --method maxq is refused by name."""
+    options = {
+        "steps": 300,
+        "seed": 0,
+        "alpha": None,
+        "epsilon": None,
+        "checkpoint": tmp_path / "k.json",
+        "resume": None,
+        "force": None,
+        "json": True,
+    }
+    with pytest.raises(ValueError, match="--method maxq"):
+        learn(argparse.Namespace(method="maxq", **options))
+    assert learn(argparse.Namespace(method="smdp", **options)) == 0
+    saved = json.loads((tmp_path / "k.json").read_text())
+    assert saved["alpha"] == 0.2 and saved["epsilon"] == 0.01 and saved["ticks"] >= 300

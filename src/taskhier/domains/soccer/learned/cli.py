@@ -46,10 +46,19 @@ def _rate(flags: Any) -> float | None:
 
 
 def learn(args: argparse.Namespace) -> int:
-    """Train (``args``: steps, seed, alpha, epsilon, checkpoint, resume, force, json,
-    save_every), with a progress bar unless ``--json``; print the summary."""
+    """Train (``args``: steps, seed, alpha, epsilon, checkpoint, resume, force, json, and
+    optionally method, kick_prior, save_every: the options of ``taskhier learn`` or of
+    ``train``), with a progress bar unless ``--json``; print the summary."""
     from rich.progress import Progress
 
+    method = getattr(args, "method", "smdp")
+    if method != "smdp":
+        raise ValueError(
+            f"--method {method}: soccer-striker learns with SMDP-Q: give --method smdp"
+        )
+    alpha = 0.2 if args.alpha is None else args.alpha
+    epsilon = 0.01 if args.epsilon is None else args.epsilon
+    kick_prior = getattr(args, "kick_prior", -1.0)
     path: Path | None = args.checkpoint
     if path is not None and path.exists() and not (args.resume or args.force):
         raise ValueError(
@@ -61,9 +70,7 @@ def learn(args: argparse.Namespace) -> int:
             raise ValueError(f"--resume: {path}: no such checkpoint")
         learner = KickLearner.load(path)
     else:
-        learner = KickLearner(
-            alpha=args.alpha, epsilon=args.epsilon, seed=args.seed, kick_prior=args.kick_prior
-        )
+        learner = KickLearner(alpha=alpha, epsilon=epsilon, seed=args.seed, kick_prior=kick_prior)
     every = getattr(args, "save_every", 50)
     with Progress(disable=args.json, transient=True) as bar:
         task = bar.add_task("soccer-striker: simulator ticks", total=args.steps)
@@ -129,6 +136,7 @@ def add_train_arguments(parser: argparse.ArgumentParser) -> None:
     """The ``train`` options (the names ``taskhier learn`` uses)."""
     parser.add_argument("--steps", type=int, default=DEFAULT_STEPS, help="simulator ticks")
     parser.add_argument("--seed", type=int, default=0)
+    parser.add_argument("--method", choices=("smdp",), default="smdp")
     parser.add_argument("--alpha", type=float, default=0.2)
     parser.add_argument("--epsilon", type=float, default=0.01)
     parser.add_argument("--kick-prior", type=float, default=-1.0, help="kicks' initial value")
