@@ -37,7 +37,7 @@ def test_distil_prints_and_writes_the_tree_in_the_text_form(tmp_path: Path) -> N
     assert tree.read_text().strip() == out["tree"].strip()
 
 
-def test_learn_takes_the_options_of_taskhier_learn(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+def test_learn_takes_the_options_of_taskhier_learn(tmp_path: Path) -> None:
     """What `taskhier learn soccer-striker` hands over: its own Namespace, alpha and epsilon
     unset, no --save-every or --kick-prior; --method maxq is refused by name."""
     options = {
