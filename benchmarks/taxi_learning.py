@@ -2,8 +2,11 @@
 
 Figure 1: learning curves over seeds (greedy mean return over the 300 start states, exact
 because the dry taxi is deterministic), the primitive steps each method needs to come within
-0.5 and 0.1 of the exact optimum (7.93), and the number of stored values, for MAXQ-Q with
-and without state abstraction, SMDP-Q and flat Q.
+0.5 and 0.1 of the exact optimum (7.93) first, and to stay within 0.1 for the rest of
+training, and the number of stored values, for MAXQ-Q with and without state abstraction,
+SMDP-Q and flat Q on the default schedule (α·k/(k+n−1) per entry visit, α = 1, k = 10), and
+MAXQ-Q and flat Q on the old constant α = 0.5. `--variant dietterich` runs the same on
+Dietterich's rewards.
 
 Figure 5: training throughput (primitive steps per second, evaluation excluded) of flat Q and
 MAXQ-Q against the raw environment (Taxi-v4's env.step in a loop with random actions, the
@@ -11,6 +14,7 @@ ceiling any learner's rate is measured against), median of 5 runs, the runs of t
 interleaved, with each learner's rate as a fraction of the raw one.
 
 Usage: python benchmarks/taxi_learning.py [--seeds 10] [--quick] [--json] [--plot FILE.png]
+           [--variant dry] [--contenders maxq,flat,...] [--workers 1]
        python benchmarks/taxi_learning.py --throughput [--runs 5]   # figure 5 only
 """
 
@@ -33,13 +37,14 @@ from taskhier.domains.taxi.model import optimal_mean_return
 from taskhier.learning.experiment import RunConfig, RunResult, Summary, build_learner, train
 from taskhier.viz.plots import plot_curves
 
+CONSTANT = "constant"
 CONTENDERS: dict[str, RunConfig] = {
-    "maxq": RunConfig("taxi", "dry", "maxq", abstraction=True, steps=60_000, alpha=0.5),
-    "maxq-no-abstraction": RunConfig(
-        "taxi", "dry", "maxq", abstraction=False, steps=60_000, alpha=0.5
-    ),
-    "smdp": RunConfig("taxi", "dry", "smdp", steps=60_000, alpha=0.5, execution="strict"),
-    "flat": RunConfig("taxi", "dry", "flat", steps=120_000, alpha=0.5),
+    "maxq": RunConfig("taxi", "dry", "maxq", abstraction=True, steps=60_000),
+    "flat": RunConfig("taxi", "dry", "flat", steps=120_000),
+    "maxq-constant": RunConfig("taxi", "dry", "maxq", steps=60_000, alpha=0.5, schedule=CONSTANT),
+    "flat-constant": RunConfig("taxi", "dry", "flat", steps=120_000, alpha=0.5, schedule=CONSTANT),
+    "maxq-no-abstraction": RunConfig("taxi", "dry", "maxq", abstraction=False, steps=60_000),
+    "smdp": RunConfig("taxi", "dry", "smdp", steps=60_000, execution="strict"),
 }
 
 
@@ -89,7 +94,13 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--quick", action="store_true", help="3 seeds, short runs")
     parser.add_argument("--json", action="store_true")
     parser.add_argument("--plot", help="write the learning curves to this PNG")
-    parser.add_argument("--workers", type=int, default=2)
+    parser.add_argument("--workers", type=int, default=1)
+    parser.add_argument("--variant", default="dry", help="taxi variant (default: dry)")
+    parser.add_argument(
+        "--contenders",
+        default=",".join(CONTENDERS),
+        help="comma-separated, of: " + ", ".join(CONTENDERS),
+    )
     parser.add_argument("--throughput", action="store_true", help="figure 5 only")
     parser.add_argument("--runs", type=int, default=5, help="throughput runs per contender")
     args = parser.parse_args(argv)
@@ -101,10 +112,14 @@ def main(argv: list[str] | None = None) -> int:
             _print_throughput(figure5, args.runs)
         return 0
     seeds = 3 if args.quick else args.seeds
-    contenders = CONTENDERS
+    chosen = args.contenders.split(",")
+    unknown = [c for c in chosen if c not in CONTENDERS]
+    if unknown:
+        parser.error(f"--contenders: unknown {', '.join(unknown)} (known: {', '.join(CONTENDERS)})")
+    contenders = {k: replace(CONTENDERS[k], variant=args.variant) for k in chosen}
     if args.quick:
-        contenders = {k: replace(c, steps=c.steps // 4) for k, c in CONTENDERS.items()}
-    optimum = optimal_mean_return("dry")
+        contenders = {k: replace(c, steps=c.steps // 4) for k, c in contenders.items()}
+    optimum = optimal_mean_return(args.variant)
     jobs = [(label, config, seed) for label, config in contenders.items() for seed in range(seeds)]
     runs: dict[str, list[RunResult]] = {label: [] for label in contenders}
     started = time.perf_counter()
@@ -116,36 +131,50 @@ def main(argv: list[str] | None = None) -> int:
         label: Summary(contenders[label], runs[label], optimum).to_json() for label in contenders
     }
     figure5 = throughput_figure(args.runs, 5_000 if args.quick else 20_000)
-    flat_half = figure1["flat"]["steps_to_within_0.5"]
-    maxq_half = figure1["maxq"]["steps_to_within_0.5"]
-    report = {
+    report: dict[str, Any] = {}
+    for maxq, flat in (("maxq", "flat"), ("maxq-constant", "flat-constant")):
+        if maxq in figure1 and flat in figure1:
+            for key in ("steps_to_within_0.5", "steps_to_within_0.1", "steps_to_stay_within_0.1"):
+                mine, theirs = figure1[maxq][key], figure1[flat][key]
+                ratio = theirs / mine if mine and theirs else None
+                report[f"{flat}_over_{maxq}_{key}"] = ratio
+    report |= {
         "machine": _machine(),
         "optimum": optimum,
         "seeds": seeds,
         "wall_seconds": wall,
         "figure1": figure1,
         "figure5": figure5,
-        "maxq_over_flat_steps_to_0.5": (maxq_half / flat_half) if maxq_half and flat_half else None,
         "configs": {k: asdict(c) for k, c in contenders.items()},
     }
     if args.plot:
         series = {label: [r.curve for r in runs[label]] for label in contenders}
         plot_curves(
-            series, args.plot, title="Taxi-v4 (dry): greedy return", optimum=optimum, ylim=(-60, 10)
+            series,
+            args.plot,
+            title=f"Taxi-v4 ({args.variant}): greedy return",
+            optimum=optimum,
+            ylim=(-60, 10),
         )
         report["plot"] = args.plot
     if args.json:
         print(json.dumps(report))
         return 0
-    print(f"Taxi-v4 dry, exact optimum {optimum:.2f}, {seeds} seeds, {wall:.0f} s wall")
-    print(f"{'contender':22} {'final':>8} {'±95%':>6} {'to 0.5':>8} {'to 0.1':>8} {'values':>7}")
+    print(f"Taxi-v4 {args.variant}, exact optimum {optimum:.2f}, {seeds} seeds, {wall:.0f} s wall")
+    print(
+        f"{'contender':22} {'final':>8} {'±95%':>6} {'to 0.5':>8} {'to 0.1':>8} {'stays':>8} "
+        f"{'seeds':>5} {'values':>7}"
+    )
     for label, s in figure1.items():
         ci = s["final_return_ci95"] or 0.0
         print(
             f"{label:22} {s['final_return']:8.3f} {ci:6.3f} {_n(s['steps_to_within_0.5'])} "
-            f"{_n(s['steps_to_within_0.1'])} {s['stored_values']:7.0f}"
+            f"{_n(s['steps_to_within_0.1'])} {_n(s['steps_to_stay_within_0.1'])} "
+            f"{s['seeds_staying_within_0.1']:5d} {s['stored_values']:7.0f}"
         )
-    print(f"maxq / flat steps to within 0.5: {report['maxq_over_flat_steps_to_0.5']}")
+    for key, ratio in report.items():
+        if key.endswith(("0.5", "0.1")) and "_over_" in key:
+            print(f"{key}: {ratio}")
     _print_throughput(figure5, args.runs)
     return 0
 

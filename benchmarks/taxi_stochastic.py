@@ -1,11 +1,13 @@
 """Figure 2 of the learning issue: Taxi-v4 with `is_rainy` and `fickle_passenger`.
 
-MAXQ-Q (with abstraction) learns on the rainy, fickle taxi; the same learned values are then
-executed strictly (hierarchical) and by polling (hierarchically greedy), each evaluated over
-every start state several times. The exact optimum of the variant knows the hidden fickle
-phase, so it is an upper bound for any policy on observations; the rainy-optimal policy,
-evaluated exactly on the fickle model, is an observation policy and so a lower bound for the
-best one.
+MAXQ-Q (with abstraction, on the default schedule: α·k/(k+n−1) per entry visit) learns on
+the rainy, fickle taxi. Its greedy policy executed by polling (hierarchically greedy) is
+evaluated exactly on the variant's model every --eval-every steps, so its curve shows
+whether it stays within 0.1 of the best observation policy; at the end the same values are
+also executed strictly (hierarchical), evaluated over every start state several times. The
+exact optimum of the variant knows the hidden fickle phase, so it is an upper bound for any
+policy on observations; the rainy-optimal policy, evaluated exactly on the fickle model, is
+an observation policy and so a lower bound for the best one.
 
 Usage: python benchmarks/taxi_stochastic.py [--seeds 10] [--steps 150000] [--json]
 """
@@ -21,19 +23,19 @@ import numpy as np
 
 from taskhier.domains.taxi import taxi_problem
 from taskhier.domains.taxi.model import optimal_mean_return, optimal_policy, taxi_mdp
-from taskhier.learning import HierarchicalLearner, evaluate, policy_evaluation
+from taskhier.learning import RunConfig, evaluate, policy_evaluation, train
+from taskhier.learning.experiment import RunResult
 from taskhier.parallel import run_seeds
 
 VARIANT = "rainy-fickle"
 
 
-def one_seed(job: tuple[int, int, int]) -> dict[str, Any]:
-    seed, steps, repeats = job
+def one_seed(job: tuple[int, int, int, int]) -> dict[str, Any]:
+    seed, steps, repeats, every = job
     problem = taxi_problem(VARIANT)
-    learner = HierarchicalLearner(problem, method="maxq", alpha=0.1, seed=seed)
-    while learner.steps < steps:
-        learner.run_episode()
-    out: dict[str, Any] = {"seed": seed}
+    config = RunConfig("taxi", VARIANT, "maxq", steps=steps, eval_every=every)
+    result = train(config, problem, seed)
+    out: dict[str, Any] = {"seed": seed, "curve": result.curve}
     for mode in ("hierarchical", "polling"):
         result = evaluate(problem, mode=mode, repeats=repeats, seed=50_000 + seed * 10_000)
         out[mode] = {"mean": result.mean, "stdev": result.stdev, "episodes": result.episodes}
@@ -53,7 +55,8 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--seeds", type=int, default=10)
     parser.add_argument("--steps", type=int, default=150_000)
     parser.add_argument("--repeats", type=int, default=5, help="episodes per start state")
-    parser.add_argument("--workers", type=int, default=2)
+    parser.add_argument("--eval-every", type=int, default=5_000, help="steps between evaluations")
+    parser.add_argument("--workers", type=int, default=1)
     parser.add_argument(
         "--ray", metavar="ADDRESS", help="local, auto, HOST:PORT or ray://HOST:PORT"
     )
@@ -61,7 +64,7 @@ def main(argv: list[str] | None = None) -> int:
     args = parser.parse_args(argv)
     upper = optimal_mean_return(VARIANT)
     lower = observation_policy_value(VARIANT, optimal_policy("rainy"))
-    jobs = [(seed, args.steps, args.repeats) for seed in range(args.seeds)]
+    jobs = [(seed, args.steps, args.repeats, args.eval_every) for seed in range(args.seeds)]
     runs = run_seeds(
         one_seed, jobs, workers=args.workers, ray=args.ray, progress=None if args.json else "seeds"
     )
@@ -80,6 +83,15 @@ def main(argv: list[str] | None = None) -> int:
             "mean": statistics.fmean(means),
             "ci95": 1.96 * statistics.stdev(means) / len(means) ** 0.5 if len(means) > 1 else None,
         }
+    curves = [RunResult(r["seed"], [(int(a), float(b)) for a, b in r["curve"]]) for r in runs]
+    stays = [c.stays_within(lower, 0.1) for c in curves]
+    report["polling_curve"] = {
+        "exact": True,
+        "steps_to_stay_within_0.1_of_lower_bound": stays,
+        "seeds_staying_within_0.1": sum(s is not None for s in stays),
+        "final": [c.curve[-1][1] for c in curves],
+        "worst_after_half": min(v for c in curves for s, v in c.curve if s >= args.steps // 2),
+    }
     diffs = [r["polling"]["mean"] - r["hierarchical"]["mean"] for r in runs]
     report["polling_minus_strict"] = {
         "mean": statistics.fmean(diffs),
@@ -97,6 +109,12 @@ def main(argv: list[str] | None = None) -> int:
     for mode in ("hierarchical", "polling"):
         ci = report[mode]["ci95"]
         print(f"  learned values, {mode:12}: {report[mode]['mean']:.3f} ± {ci or 0:.3f}")
+    p = report["polling_curve"]
+    print(
+        f"  polling, exact: stays within 0.1 of {lower:.3f} on {p['seeds_staying_within_0.1']} "
+        f"of {args.seeds} seeds, from {p['steps_to_stay_within_0.1_of_lower_bound']}; worst "
+        f"evaluation in the second half {p['worst_after_half']:.3f}"
+    )
     d = report["polling_minus_strict"]
     print(
         f"  polling − strict: {d['mean']:+.3f} (polling better on {d['seeds_polling_better']} "

@@ -7,6 +7,7 @@ from taskhier.learning.dp import (
     ConvergenceError,
     NotEpisodicError,
     TabularMDP,
+    horizon_evaluation,
     policy_evaluation,
     value_iteration,
 )
@@ -163,3 +164,14 @@ def test_malformed_models_are_rejected() -> None:
         TabularMDP(mdp.prob, mdp.next_state, mdp.reward, mdp.terminal, np.zeros((3, 2), bool))
     with pytest.raises(ValueError, match="gamma"):
         value_iteration(mdp, gamma=0.0)
+
+
+def test_a_horizon_evaluates_even_a_policy_that_never_ends() -> None:
+    mdp = chain(3)
+    stay = np.full(3, STAY)
+    assert horizon_evaluation(mdp, stay, 7).tolist() == [-7.0, -7.0, -7.0]
+    forward = np.full(3, FORWARD)
+    assert horizon_evaluation(mdp, forward, 2).tolist() == [-2.0, -2.0, -1.0]
+    assert horizon_evaluation(mdp, forward, 50).tolist() == policy_evaluation(mdp, forward).tolist()
+    with pytest.raises(ValueError, match="horizon must be at least 1"):
+        horizon_evaluation(mdp, forward, 0)

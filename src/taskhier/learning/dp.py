@@ -217,3 +217,29 @@ def _require_episodic(mdp: TabularMDP, allowed: NDArray[np.bool_], failing: str)
             f"with gamma = 1, {failing} the episode from {stuck.size} state(s) "
             f"(first: {int(stuck[0])}), so their return diverges or is undefined"
         )
+
+
+def horizon_evaluation(
+    mdp: TabularMDP, policy: NDArray[np.integer], horizon: int, gamma: float = 1.0
+) -> NDArray[np.float64]:
+    """The expected return V[S] of a deterministic policy over at most `horizon` steps.
+
+    This is what an episode cut by a time limit earns, so it is defined for every policy,
+    one that never ends the episode included (a greedy policy caught in a loop earns the
+    loop's cost until the limit): `horizon` backups from V = 0.
+    """
+    if horizon < 1:
+        raise ValueError(f"horizon must be at least 1, got {horizon}")
+    _check_parameters(gamma, 1.0, 1)
+    actions = np.asarray(policy)
+    if actions.shape != (mdp.n_states,) or not np.issubdtype(actions.dtype, np.integer):
+        raise ValueError(f"policy must be {mdp.n_states} integer actions, got {actions.shape}")
+    states = np.arange(mdp.n_states)
+    expected_reward, weight = _backup_terms(mdp, gamma)
+    reward_pi = expected_reward[states, actions]
+    weight_pi = weight[states, actions]
+    next_pi = mdp.next_state[states, actions]
+    values = np.zeros(mdp.n_states)
+    for _ in range(horizon):
+        values = reward_pi + np.sum(weight_pi * values[next_pi], axis=1)
+    return values

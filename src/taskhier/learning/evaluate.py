@@ -12,7 +12,8 @@ from taskhier.learning.problem import Problem
 
 @dataclass(frozen=True)
 class Evaluation:
-    """Mean return of the greedy policy over the problem's start states."""
+    """Mean return of the greedy policy over the problem's start states (`episodes` run; 0
+    with no `stdev` when it was evaluated from the problem's model)."""
 
     mean: float
     episodes: int
@@ -32,7 +33,9 @@ def evaluate(
 ) -> Evaluation:
     """Run every start state `repeats` times in a fresh engine and average the returns.
 
-    For a deterministic problem one run per start state is the exact mean return.
+    For a deterministic problem one run per start state is the exact mean return. A policy
+    that decides from the sensors alone (polling, flat) on a problem with `exact_return` is
+    read off the engine one observation at a time and evaluated exactly instead.
     """
     if flat:
         if problem.flat is None:
@@ -41,6 +44,13 @@ def evaluate(
     else:
         hierarchy = problem.hierarchy
     engine = Engine(hierarchy, mode=mode)
+    if problem.exact_return is not None and (flat or engine.mode is Mode.POLLING):
+        actions = []
+        for obs in problem.observations:
+            engine.reset()
+            actions.append(problem.encode(engine.tick(problem.sensors(obs))))
+        mean = problem.exact_return(actions)
+        return Evaluation(mean, 0, True, engine.mode.value, float("nan"))
     env = problem.make_env()
     returns: list[float] = []
     episode = 0

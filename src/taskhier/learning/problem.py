@@ -55,6 +55,10 @@ class Problem:
     - `deterministic` means one greedy episode per start state evaluates a policy exactly.
     - `reward_channels` maps modules to their own reward, `info["rewards"][channel]`, for
       concurrent children with independent rewards (their values then add up).
+    - `exact_return`, when the environment's model is known, gives the exact mean return
+      (over the start distribution, within the time limit) of a stationary policy given as
+      one env action per observation of `observations`; `evaluate` then evaluates a
+      policy that decides from the sensors alone (polling, flat) exactly, stochastic or not.
     """
 
     name: str
@@ -71,6 +75,8 @@ class Problem:
     deterministic: bool = True
     optimum: float | None = None
     flat: Module | None = None
+    observations: Sequence[Any] = ()
+    exact_return: Callable[[Sequence[Any]], float] | None = None
 
     def with_abstraction(self, enabled: bool) -> Problem:
         """The same problem with state abstraction switched on (as given) or off."""

@@ -1,11 +1,14 @@
 """Dietterich's hierarchy on Gymnasium's Taxi-v4: it learns the exact optimum."""
 
+from dataclasses import replace
+
 import pytest
 
 from taskhier.domains.taxi import build_taxi, taxi_problem
 from taskhier.domains.taxi.env import IN_TAXI, LANDMARKS, decode, start_states, variant
-from taskhier.domains.taxi.model import optimal_mean_return
+from taskhier.domains.taxi.model import optimal_mean_return, optimal_policy, policy_return
 from taskhier.learning import HierarchicalLearner, RunConfig, evaluate, train
+from taskhier.learning.rates import Rate
 
 
 def test_maxq_with_abstraction_reaches_the_dry_optimum() -> None:
@@ -49,3 +52,27 @@ def test_three_hundred_start_states() -> None:
     starts = start_states()
     assert len(starts) == 300
     assert all(decode(s)[2] != decode(s)[3] for s in starts)
+
+
+@pytest.mark.parametrize("name", ["dry", "rainy-fickle"])
+def test_a_polling_policy_is_evaluated_exactly_on_the_model(name: str) -> None:
+    problem = taxi_problem(name)
+    learner = HierarchicalLearner(problem, method="maxq", rate=Rate(1.0, "visits", 10), seed=3)
+    while learner.steps < 20_000:
+        learner.run_episode()
+    exact = evaluate(problem, mode="polling")
+    assert exact.exact and exact.episodes == 0
+    sampled = evaluate(replace(problem, exact_return=None), mode="polling", repeats=4)
+    if name == "dry":
+        assert sampled.exact and sampled.mean == pytest.approx(exact.mean)
+    else:
+        error = 3 * sampled.stdev / sampled.episodes**0.5
+        assert abs(sampled.mean - exact.mean) < error, (sampled.mean, exact.mean)
+
+
+def test_the_optimal_policy_earns_the_optimum_within_the_time_limit() -> None:
+    assert policy_return("dry", optimal_policy("dry").tolist()) == pytest.approx(
+        optimal_mean_return("dry")
+    )
+    with pytest.raises(ValueError, match="a taxi policy gives 500 actions, got 3"):
+        policy_return("dry", [0, 1, 2])

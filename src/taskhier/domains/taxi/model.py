@@ -20,6 +20,7 @@ amount (rainy).
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass
 from functools import cache
 from typing import Any
@@ -28,10 +29,12 @@ import numpy as np
 from numpy.typing import NDArray
 
 from taskhier.domains.taxi.env import IN_TAXI, LANDMARKS, decode, encode, start_states, variant
-from taskhier.learning.dp import TabularMDP, value_iteration
+from taskhier.learning.dp import TabularMDP, horizon_evaluation, value_iteration
 
 N_OBSERVATIONS = 500
 N_ACTIONS = 6
+#: Gymnasium's TimeLimit of Taxi-v4.
+TIME_LIMIT = 200
 #: Optimal actions are those whose Q is within this of the best.
 TIE_TOLERANCE = 1e-9
 
@@ -139,6 +142,22 @@ def _outcomes(transitions: list[Outcome], obs: int, pending: bool) -> list[Outco
         else:
             result.append((p, successor + N_OBSERVATIONS * int(pending), r, terminated))
     return result
+
+
+@cache
+def cached_model(name: str) -> TaxiModel:
+    """`taxi_mdp(name)`, built once per name."""
+    return taxi_mdp(name)
+
+
+def policy_return(name: str, actions: Sequence[int], horizon: int = TIME_LIMIT) -> float:
+    """The exact expected return, over the start distribution and within the time limit,
+    of a stationary policy on observations (`actions[obs]`), hidden fickle phase included."""
+    model = cached_model(name)
+    if len(actions) != N_OBSERVATIONS:
+        raise ValueError(f"a taxi policy gives {N_OBSERVATIONS} actions, got {len(actions)}")
+    chosen = np.asarray(actions, dtype=np.int64)[model.observation]
+    return float(model.start @ horizon_evaluation(model.mdp, chosen, horizon))
 
 
 @cache

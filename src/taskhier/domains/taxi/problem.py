@@ -9,6 +9,7 @@ import gymnasium as gym
 
 from taskhier.domains.taxi.env import sensors, start_states, variant
 from taskhier.domains.taxi.hierarchy import TaxiAbstraction, build_flat_taxi, build_taxi
+from taskhier.domains.taxi.model import N_OBSERVATIONS, policy_return
 from taskhier.learning.problem import Problem
 
 
@@ -22,7 +23,8 @@ def _encode(command: Mapping[str, Any]) -> int:
 
 
 def taxi_problem(name: str = "dry", abstraction: bool = True) -> Problem:
-    """A fresh taxi problem (new modules and policies) for one variant of Taxi-v4."""
+    """A fresh taxi problem (new modules and policies) for one variant of Taxi-v4; a
+    greedy policy executed by polling is evaluated exactly on the variant's model."""
     chosen = variant(name)
     stochastic = chosen.is_rainy or chosen.fickle_passenger
     problem = Problem(
@@ -36,5 +38,7 @@ def taxi_problem(name: str = "dry", abstraction: bool = True) -> Problem:
         abstraction=TaxiAbstraction(),
         deterministic=not stochastic,
         flat=build_flat_taxi(),
+        observations=range(N_OBSERVATIONS),
+        exact_return=lambda actions: policy_return(name, actions),
     )
     return problem.with_abstraction(abstraction)
