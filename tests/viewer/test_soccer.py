@@ -3,14 +3,20 @@ holds, the controls move the tick, a robot's tree shows on a click, and nothing 
 
 from __future__ import annotations
 
+import json
 import math
+import os
 import re
+import time
 from pathlib import Path
 
 from taskhier.domains.soccer.record import read_record
 from taskhier.viewer.soccer import match_page
 from tests.viewer.conftest import IMAGES, Tab
 from tests.viewer.test_page import REMOTE
+
+#: The machine is shared: the 2 s a page may take to open is stretched by the load per core.
+LOAD_SLACK = max(1.0, os.getloadavg()[0] / (os.cpu_count() or 1))
 
 
 def _page(tmp_path: Path, match: tuple[Path, Path], trace: bool = True) -> Path:
@@ -111,4 +117,75 @@ def test_playing_moves_the_tick_at_the_chosen_speed(
     assert tab.viewer("speed()") == 8
     page.keyboard.press(" ")
     assert not tab.viewer("playing()")
+    assert tab.errors == []
+
+
+def _full_length_record(path: Path, seconds: float = 1300.0, rate: float = 10.0) -> Path:
+    """A record as long as a whole 2 x 600 s match at `rate` (READY, SET and half-time
+    included), robots wandering, three of them believing: written directly, not played."""
+    names = [f"{team}{p}" for team in "AB" for p in (1, 2, 3)]
+    header = {
+        "format": "taskhier-match-record",
+        "version": 2,
+        "tick": 0.01,
+        "rate": rate,
+        "teams": {"A": "runswift2010", "B": "simple"},
+        "rules": {"halves": 2, "half_seconds": 600.0},
+        "robots": [
+            {"name": n, "team": n[0], "team_number": 1 + (n[0] == "B"), "player": int(n[1])}
+            for n in names
+        ],
+        "fields": {},
+    }
+    lines = [json.dumps(header)]
+    for k in range(round(seconds * rate)):
+        t = round(k / rate, 2)
+        robots = {
+            n: {
+                "x": round(2.5 * math.sin(t / 7 + i), 3),
+                "y": round(1.5 * math.cos(t / 5 + i), 3),
+                "theta": round((t + i) % 6.283 - 3.1415, 3),
+                "status": "up" if (k + i) % 300 > 20 else "fallen",
+            }
+            for i, n in enumerate(names)
+        }
+        beliefs = {
+            n: {
+                "x": robots[n]["x"] + 0.05,
+                "y": robots[n]["y"],
+                "theta": robots[n]["theta"],
+                "localiser": "localised",
+                "ball": [round(math.sin(t / 3), 3), 0.1],
+            }
+            for n in names[:3]
+        }
+        game = {
+            "state": "PLAYING",
+            "half": 1 + (t > 650),
+            "secs_remaining": round(600 - t % 650, 2),
+            "score": {"A": int(t // 300), "B": 0},
+            "attack": {"A": 1, "B": -1},
+        }
+        ball = {"x": round(math.sin(t / 3), 3), "y": 0.1, "vx": 0.0, "vy": 0.0}
+        row = {"kind": "state", "t": t, "ball": ball, "robots": robots, "game": game}
+        lines.append(json.dumps({**row, "beliefs": beliefs}))
+    path.write_text("\n".join(lines) + "\n", encoding="utf-8")
+    return path
+
+
+def test_a_whole_match_at_10_hz_makes_a_small_page_that_opens_quickly(
+    tab: Tab, tmp_path: Path
+) -> None:
+    record = _full_length_record(tmp_path / "full.jsonl")
+    out = tmp_path / "full.html"
+    out.write_text(match_page(record), encoding="utf-8")
+    size = out.stat().st_size
+    assert size < 4_500_000, f"{size / 1e6:.1f} MB for 13 000 frames"
+    started = time.perf_counter()
+    tab.open(out)
+    tab.page.wait_for_function("window.taskhierViewer.frames() === 13000")
+    opened = time.perf_counter() - started
+    assert opened < 2.0 * LOAD_SLACK, f"opened in {opened:.2f} s"
+    tab.viewer("setTick(12999)")
+    assert tab.viewer("state()")["drawn"]["robots"]["A1"]["belief"] is True
     assert tab.errors == []
