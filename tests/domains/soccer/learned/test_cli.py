@@ -1,7 +1,9 @@
 import argparse
 import json
+import signal
 import subprocess
 import sys
+import time
 from pathlib import Path
 
 import pytest
@@ -54,4 +56,25 @@ def test_learn_takes_the_options_of_taskhier_learn(tmp_path: Path) -> None:
         learn(argparse.Namespace(method="maxq", **options))
     assert learn(argparse.Namespace(method="smdp", **options)) == 0
     saved = json.loads((tmp_path / "k.json").read_text())
-    assert saved["alpha"] == 0.2 and saved["epsilon"] == 0.01 and saved["ticks"] >= 300
+    assert saved["alpha"] == 0.2 and saved["epsilon"] == 0.02 and saved["ticks"] >= 300
+
+
+def test_ctrl_c_saves_the_checkpoint(tmp_path: Path) -> None:
+    path = tmp_path / "kick.json"
+    process = subprocess.Popen(
+        [*COMMAND, "train", "--steps", "10000000", "--checkpoint", str(path), "--save-every", "1"],
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+        preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL),
+    )
+    deadline = time.monotonic() + 120
+    while not path.exists() and time.monotonic() < deadline:  # saved after the 1st episode
+        time.sleep(0.2)
+        assert process.poll() is None
+    process.send_signal(signal.SIGINT)
+    _, err = process.communicate(timeout=120)
+    assert process.returncode == 130, err
+    assert "saved to" in err
+    saved = json.loads(path.read_text())
+    assert len(saved["episodes"]) >= 1

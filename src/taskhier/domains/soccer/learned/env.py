@@ -2,7 +2,7 @@
 
 One rUNSWift robot (player 2 of team A, its whole hierarchy in its own polling engine, as
 in a match) plays in the realistic world; the other robots are kept off the field. Each
-episode the ball is put down 0.5–1.2 m from the robot; the robot searches and approaches by
+episode the ball is put down 0.45–0.9 m from the robot; the robot searches and approaches by
 its hand-coded modules, and every time its Striker decides with the ball within
 :data:`~.features.DECISION_DISTANCE` (every 30 ms) the agent chooses among the Striker's
 own actions: keep approaching, or kick with the left or the right foot. An env step is one
@@ -56,7 +56,7 @@ SUCCESS_BONUS: Final = 2.0
 EPISODE_SECONDS: Final = 20.0
 #: Where the ball is put: this far from the robot (m), this far off its heading (rad), and
 #: within this much of the field (|x|, |y| in m).
-PLACE_DISTANCE: Final = (0.5, 1.2)
+PLACE_DISTANCE: Final = (0.45, 0.9)
 PLACE_BEARING: Final = 1.0
 PLACE_AREA: Final = (2.4, 1.5)
 #: The sub-task's world: one long half, short READY / SET and penalties.

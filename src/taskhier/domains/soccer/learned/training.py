@@ -6,10 +6,11 @@ every decision with the reward the decision collected until the next one (the ti
 at :data:`~.env.TIME_COST` a second, and the kick's outcome at the end): Q ← Q + α (r +
 max Q(next) − Q), undiscounted (the time cost is the SMDP's reward rate); a terminated
 episode has no next value, a truncated one keeps it. Exploration is ε-greedy per decision.
-Values start at 0 for approaching and at ``kick_prior`` for kicking: about what a kick that
-misses is worth (its seconds at the time cost), so that the greedy policy approaches until
-kicks have shown their worth, while ε tries them everywhere (zeros would make every cell's
-untried kicks look best, and nearly every episode end in a first try).
+Values start at 0 for approaching and at ``kick_prior`` (−3) for kicking, below what any
+approach costs, so that the greedy policy starts as the hand-coded one (align, then kick at
+the kick spot) and kicks elsewhere only where ε's tries have shown a kick to be worth more
+(zeros would make every cell's untried kicks look best, and nearly every episode end in a
+first try; −1, about a missed kick's cost, is still above a long approach's value).
 In the ``ready`` phase ``approach`` kicks with the Striker's foot, and is learned as that
 kick. The checkpoint also keeps up to :data:`KEEP_VIEWS` observed views per cell, the
 samples a decision tree is distilled from.
@@ -44,9 +45,9 @@ class KickLearner:
     and one record per finished episode (the learning curve)."""
 
     alpha: float = 0.2
-    epsilon: float = 0.01
+    epsilon: float = 0.02
     seed: int = 0
-    kick_prior: float = -1.0
+    kick_prior: float = -3.0
     values: dict[Cell, list[float]] = field(default_factory=dict)
     visits: dict[Cell, list[int]] = field(default_factory=dict)
     views: dict[Cell, list[dict[str, float]]] = field(default_factory=dict)
