@@ -42,6 +42,19 @@ def test_a_match_runs_through_both_halves_and_logs_deterministically(tmp_path: P
     assert result.realtime_factor > 1.0
 
 
+def test_recording_beliefs_every_tick_leaves_the_match_as_it_was() -> None:
+    from taskhier.domains.soccer.runswift.team import RunswiftTeam
+
+    rules = MatchRules(halves=1, half_seconds=3.0, ready_seconds=1.0, set_seconds=0.5)
+    outcomes = []
+    for record in (None, io.StringIO()):
+        result = play_match(
+            RunswiftTeam(), standing_team, rules=rules, seed=5, record=record, record_rate=100
+        )
+        outcomes.append({**result.to_json(), "wall_seconds": 0, "realtime_factor": 0})
+    assert outcomes[0] == outcomes[1]
+
+
 class Chatty:
     """A robot that sends a message every tick and keeps what its frames carried; with
     ``impostor`` its messages claim to come from player ``impostor``."""
