@@ -31,9 +31,12 @@ from taskhier.domains.soccer.nao.joints import (
 )
 from taskhier.domains.soccer.nao.kinematics import JointReadings, Stance, stance_of
 
-#: The limits as plain floats, by joint index: a mapping's targets are checked one by one,
-#: and numpy scalars would cost more than the comparison.
-_LIMITS: list[tuple[float, float]] = list(zip(LOW.tolist(), HIGH.tolist(), strict=True))
+#: Each joint's index and limits as plain floats, by name: a mapping's targets are checked
+#: one by one, and numpy scalars would cost more than the comparison.
+_RANGES: dict[str, tuple[int, float, float]] = {
+    name: (INDEX[name], lo, hi)
+    for name, lo, hi in zip(JOINTS, LOW.tolist(), HIGH.tolist(), strict=True)
+}
 
 
 class JointState:
@@ -87,22 +90,17 @@ class JointState:
         """
         if isinstance(targets, Mapping):
             tgt = self.targets
-            index = INDEX
-            limits = _LIMITS
-            isfinite = math.isfinite
+            ranges = _RANGES
             for name, value in targets.items():
-                i = index.get(name)
-                if i is None:
+                entry = ranges.get(name)
+                if entry is None:
                     raise ValueError(f"unknown joint {name!r}")
+                i, lo, hi = entry
                 v = float(value)
-                if not isfinite(v):
-                    raise ValueError(f"joint {name!r}: target {value!r} is not finite")
-                lo, hi = limits[i]
-                if v < lo:
-                    v = lo
-                    self.clipped[name] += 1
-                elif v > hi:
-                    v = hi
+                if not lo <= v <= hi:  # out of range, or not a number at all
+                    if not math.isfinite(v):
+                        raise ValueError(f"joint {name!r}: target {value!r} is not finite")
+                    v = lo if v < lo else hi
                     self.clipped[name] += 1
                 tgt[i] = v
             return
@@ -122,7 +120,9 @@ class JointState:
         m = self.max_speed * dt
         buf = self._buf
         np.subtract(self.targets, self.angles, out=buf)
-        np.clip(buf, -m, m, out=buf)
+        # np.clip's choice of value, without its Python-level dispatch (21 values a tick).
+        np.maximum(buf, -m, out=buf)
+        np.minimum(buf, m, out=buf)
         self.angles += buf
         self._list = self._stance = None
 
