@@ -63,10 +63,18 @@ class DistanceMap:
     def __call__(self, x: FloatArray, y: FloatArray) -> FloatArray:
         """Distance to the nearest line at each point ``(x[i], y[i])`` (any array shape)."""
         scale = 1.0 / self.resolution
-        ix = np.clip((x - self.x0) * scale + 0.5, 0.0, self.width - 1).astype(np.intp)
-        iy = np.clip((y - self.y0) * scale + 0.5, 0.0, self.height - 1).astype(np.intp)
+        ix = _clamp((x - self.x0) * scale + 0.5, self.width - 1).astype(np.intp)
+        iy = _clamp((y - self.y0) * scale + 0.5, self.height - 1).astype(np.intp)
         found: FloatArray = self._grid[iy * self.width + ix]
         return found
+
+
+def _clamp(cells: FloatArray, last: int) -> FloatArray:
+    """``np.clip(cells, 0, last)`` in place, without np.clip's Python-level dispatch (the same
+    values: both pick the bound or the value)."""
+    np.maximum(cells, 0.0, out=cells)
+    np.minimum(cells, last, out=cells)
+    return cells
 
 
 @lru_cache(maxsize=8)
