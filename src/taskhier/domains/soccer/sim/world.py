@@ -66,6 +66,8 @@ FOOT_RADIUS = 0.04
 ROBOT_HEIGHT = 0.58
 #: Jersey colours by GameController team colour (0 blue, 1 red).
 JERSEYS = ("blue", "red")
+#: A thing that can be seen and the name of the robot it is (None if it is not one).
+Seen = tuple[str | None, WorldObject]
 #: The pelvis height of the stand pose, at which the camera is `Camera.height` high.
 _STAND_HEIGHT = leg_stance(stand_pose())[6]
 
@@ -286,7 +288,7 @@ class World:
             self._judge(now, entered_set)
         self._count_falls()
         packets = self._packets(now)
-        things: list[WorldObject] | None = None
+        things: list[Seen] | None = None
         frames = {}
         for name, robot in self.robots.items():
             image = robot.vision.frame_due(now) and not robot.penalised
@@ -499,7 +501,7 @@ class World:
     def _frame(
         self,
         robot: SimRobot,
-        things: list[WorldObject] | None,
+        things: list[Seen] | None,
         packets: tuple[bytes, ...],
         now: float,
     ) -> SensorFrame:
@@ -533,7 +535,7 @@ class World:
         robot: SimRobot,
         angles: Mapping[str, float],
         camera: int | None,
-        things: list[WorldObject],
+        things: list[Seen],
     ) -> tuple[Sighting, ...]:
         """One image from the robot's camera where it really is: the pelvis rocks, bent legs
         lower the camera, and a fallen robot's lies on the carpet tilted with the torso."""
@@ -545,13 +547,14 @@ class World:
         if profile.fallen_camera and body.fallen is not None:
             tilt = body.imu()[1]
             height = FALLEN_CAMERA_HEIGHT + (height - FALLEN_CAMERA_HEIGHT) * math.cos(tilt)
-        others = [t for t in things if not (t.kind == "robot" and t.ident == robot.name)]
+        name = robot.name
+        others = [thing for owner, thing in things if owner != name]
         occluders = [(t.x, t.y) for t in others if t.kind == "robot"] if profile.occlusion else []
         seen = vision.observe(
             robot.pose,
             angles["HeadYaw"],
             angles["HeadPitch"],
-            [self._as_seen(t) for t in others],
+            others,
             camera=camera,
             height=height,
             torso_pitch=tilt,
@@ -559,14 +562,6 @@ class World:
             features=self._features,
         )
         return tuple(seen)
-
-    def _as_seen(self, thing: WorldObject) -> WorldObject:
-        """A robot as vision knows it: by its jersey colour, not its name."""
-        if thing.kind != "robot":
-            return thing
-        robot = self.robots[thing.ident]
-        jersey = JERSEYS[self.gc.colours_of(robot.team_number).team % 2]
-        return WorldObject("robot", jersey, thing.x, thing.y, thing.bottom, thing.top)
 
     def _post_objects(self) -> list[WorldObject]:
         """The four posts by colour, with their side seen facing the goal from the field."""
@@ -579,14 +574,21 @@ class World:
                 posts.append(WorldObject("post", colour, x, y, 0.0, self.field.goal_height, side))
         return posts
 
-    def _things(self) -> list[WorldObject]:
-        """Everything that can be seen this tick (robots by name; see :meth:`_as_seen`)."""
-        things = [WorldObject("ball", "ball", self.ball.x, self.ball.y, 0.0, 2 * self.ball.radius)]
-        things += self._posts
+    def _things(self) -> list[Seen]:
+        """Everything that can be seen this tick, as vision knows it (a robot by its jersey
+        colour, not its name), each with the name of the robot it is (None for the rest):
+        made once a tick for every camera that takes an image."""
+        ball = self.ball
+        things: list[Seen] = [
+            (None, WorldObject("ball", "ball", ball.x, ball.y, 0.0, 2 * ball.radius))
+        ]
+        things += [(None, post) for post in self._posts]
         for other in self.robots.values():
             if not other.penalised:
+                jersey = JERSEYS[self.gc.colours_of(other.team_number).team % 2]
+                body = other.body
                 things.append(
-                    WorldObject("robot", other.name, other.body.x, other.body.y, 0.0, ROBOT_HEIGHT)
+                    (other.name, WorldObject("robot", jersey, body.x, body.y, 0.0, ROBOT_HEIGHT))
                 )
         return things
 
