@@ -7,6 +7,7 @@ from pathlib import Path
 
 import pytest
 
+from taskhier.domains.soccer.record import read_record
 from tests.cli.helpers import refused, taskhier
 
 TINY = ["--halves", "1", "--half-seconds", "3", "--ready-seconds", "1.5", "--set-seconds", "0.5"]
@@ -30,6 +31,8 @@ def test_a_lockstep_match_gives_the_same_record_with_a_monitor(
     assert seen.returncode == 0, seen.stderr
     assert seen.stdout.startswith("monitor: http://127.0.0.1:")
     assert watched.read_text() == plain.read_text(), "the monitor changed the match"
+    last = read_record(watched).states()[-1]
+    assert sorted(last.beliefs) == ["A1", "A2", "A3"], "each rUNSWift robot's belief"
     result = json.loads(seen.stdout.splitlines()[-1])
     expected = json.loads(alone.stdout)
     assert {k: result[k] for k in SAME} == {k: expected[k] for k in SAME}

@@ -40,7 +40,7 @@ from taskhier.domains.soccer.gamecontroller.controller import MatchRules
 from taskhier.domains.soccer.gamecontroller.protocol import ReturnData, ReturnMessage
 from taskhier.domains.soccer.gamecontroller.receiver import send_return
 from taskhier.domains.soccer.match import TEAMS, MatchResult, Talker, TeamFactory, run_match
-from taskhier.domains.soccer.record import DEFAULT_RATE, Sink
+from taskhier.domains.soccer.record import DEFAULT_RATE, Belief, Sink, belief_of
 from taskhier.domains.soccer.runtime.child import (
     connect_to_parent,
     inject,
@@ -52,6 +52,8 @@ from taskhier.domains.soccer.runtime.gamecontroller_process import (
     RemoteGameController,
 )
 from taskhier.domains.soccer.runtime.wire import (
+    belief_from_bytes,
+    belief_to_bytes,
     command_from_bytes,
     command_to_bytes,
     frame_from_bytes,
@@ -185,7 +187,9 @@ def robot_process(
             last_alive = int(frame.time)
             with contextlib.suppress(OSError):  # UDP is best effort, as on a real field
                 send_return(alive, *return_address, sock=radio)
-        sock.send(command_to_bytes(controller.act(frame)))
+        command = command_to_bytes(controller.act(frame))
+        belief = belief_of(controller)
+        sock.send_multipart([command] if belief is None else [command, belief_to_bytes(belief)])
     if message is not None:
         received += len(_drain(radio))
         report = {
@@ -241,8 +245,9 @@ def play_match_processes(
     In lockstep (the default) the world waits for every answer; with `realtime` each tick
     also waits for its wall-clock time, so a match lasts as long as a real one. `faults`
     maps robot names, or `GAMECONTROLLER`, to (simulated time, "die" | "stall") for fault
-    injection. ``record`` receives the match record at ``record_rate`` (without beliefs:
-    the controllers' perception lives in the robot processes), naming the ``teams``.
+    injection. ``record`` receives the match record at ``record_rate``, naming the
+    ``teams``, with the beliefs each robot process reports beside its command (what its
+    controller's perception modules hold after its tick, `record.belief_of`).
     Raises `GameControllerError` if the GameController process dies or does not answer for
     `gamecontroller_timeout` seconds."""
     factory_a, factory_b = (_factory(team_a), _factory(team_b))
@@ -306,6 +311,8 @@ def play_match_processes(
         _introduce_teammates(router, world, live, {name: p[1] for name, p in ports.items()})
 
         started = time.monotonic()
+        #: What each robot's perception held after its last tick, as it reported it.
+        beliefs: dict[str, Belief] = {}
 
         def decide(world: World, frames: Mapping[str, SensorFrame]) -> dict[str, JointCommand]:
             if realtime:
@@ -322,8 +329,10 @@ def play_match_processes(
                     continue
                 ident, *parts = router.recv_multipart()
                 name = ident.decode()
-                if name in live and len(parts) == 1:
+                if name in live and 1 <= len(parts) <= 2:
                     commands[name] = command_from_bytes(parts[0])
+                    if len(parts) == 2:
+                        beliefs[name] = belief_from_bytes(parts[1])
             for name in sorted(live - set(commands)):
                 reason = "died" if not processes[name].is_alive() else "stalled"
                 failures.append(Failure(name, world.time, reason))
@@ -333,7 +342,13 @@ def play_match_processes(
             return commands
 
         result = run_match(
-            world, decide, record=record, comms=model, record_rate=record_rate, teams=teams
+            world,
+            decide,
+            record=record,
+            comms=model,
+            record_rate=record_rate,
+            beliefs=lambda: {name: beliefs[name] for name in sorted(beliefs) if name in live},
+            teams=teams,
         )
         stats = gc.stop()
     finally:

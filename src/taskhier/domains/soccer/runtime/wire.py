@@ -1,10 +1,12 @@
-"""Sensor frames and joint commands as bytes, exactly (floats survive the round trip)."""
+"""Sensor frames, joint commands and beliefs as bytes, exactly (floats survive the round
+trip)."""
 
 from __future__ import annotations
 
 import json
 from typing import Any
 
+from taskhier.domains.soccer.record import Belief
 from taskhier.domains.soccer.sim.interface import JointCommand, SensorFrame
 from taskhier.domains.soccer.sim.vision import Sighting
 
@@ -60,3 +62,16 @@ def command_from_bytes(raw: bytes) -> JointCommand:
     targets = {str(k): float(v) for k, v in data["targets"].items()}
     messages = tuple(bytes.fromhex(m) for m in data["messages"])
     return JointCommand(targets, None if camera is None else int(camera), messages)
+
+
+def belief_to_bytes(belief: Belief) -> bytes:
+    """A robot's belief (`record.belief_of`), sent beside its command for the record."""
+    ball = None if belief.ball is None else list(belief.ball)
+    data = [belief.x, belief.y, belief.theta, belief.localiser, ball]
+    return json.dumps(data, separators=(",", ":")).encode()
+
+
+def belief_from_bytes(raw: bytes) -> Belief:
+    x, y, theta, localiser, ball = json.loads(raw)
+    seen = None if ball is None else (float(ball[0]), float(ball[1]))
+    return Belief(float(x), float(y), float(theta), str(localiser), seen)
