@@ -58,7 +58,7 @@ def add(commands: Any) -> None:
         "--mode", choices=("polling", "hierarchical"), help="runswift2010 engines' mode"
     )
     monitor.add_argument(
-        "--processes", action="store_true", help="one process per robot (no trees, no beliefs)"
+        "--processes", action="store_true", help="one process per robot (no trees)"
     )
     monitor.add_argument(
         "--trees",

@@ -135,7 +135,7 @@ def add(commands: Any) -> None:
         type=Path,
         metavar="FILE.jsonl",
         help="write the match record: a header naming its fields and units, then the state "
-        "(robots, ball, game, and each runswift2010 robot's belief in-process) --record-rate "
+        "(robots, ball, game, and each runswift2010 robot's belief) --record-rate "
         "times a second and every event (see docs/soccer.md, `record.read_record`); "
         "`taskhier replay FILE -o FILE.html` shows it in a browser",
     )
