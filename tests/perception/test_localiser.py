@@ -5,17 +5,22 @@ sightings made from the field map's own geometry (tracking, a uniform start, a k
 from __future__ import annotations
 
 import math
+from dataclasses import replace
 
 import numpy as np
 import pytest
 
 from taskhier.domains.soccer.nao.sway import SLIP
+from taskhier.domains.soccer.sim.interface import TICK
 from taskhier.domains.soccer.sim.vision import Noise, Sighting
 from taskhier.perception import Localiser
+from taskhier.perception.field_map import FieldMap
+from taskhier.perception.localiser import PoseEstimate
 from tests.perception.helpers import (
     ALL_KINDS,
     MAP,
     START,
+    FieldVision,
     ScriptedWalk,
     localise_walking,
     mass_near,
@@ -336,3 +341,49 @@ def test_a_belief_left_alone_gives_the_same_summary_again() -> None:
     localiser.predict((0.03, 0.0, 0.0))
     moved = localiser.estimate()
     assert moved != first and moved.x > first.x
+
+
+def summaries_side_by_side(
+    fmap: FieldMap, start: tuple[float, float, float] | None, seconds: float = 3.0
+) -> tuple[list[PoseEstimate], list[PoseEstimate]]:
+    """The estimate of every tick of a walk (frames at 30 Hz), from a filter summarising
+    exactly and from one summarising by moments, fed the same odometry and sightings."""
+    filters = [Localiser(fmap, rng=7, summary=mode) for mode in ("exact", "moments")]
+    for belief in filters:
+        belief.reset(start)
+    vision = FieldVision(np.random.default_rng(8), fmap=fmap)
+    walk = ScriptedWalk(START)
+    odometry = (0.24 * TICK / SLIP, 0.0, 0.2 * TICK / SLIP)
+    estimates: tuple[list[PoseEstimate], list[PoseEstimate]] = ([], [])
+    for tick in range(1, round(seconds / TICK) + 1):
+        now = tick * TICK
+        step = walk.step(*odometry)
+        seen = vision.observe(walk.pose, 1.6 * math.sin(now)) if tick % 3 == 0 else []
+        for belief, kept in zip(filters, estimates, strict=True):
+            belief.predict(step, SLIP)
+            if seen:
+                belief.update(seen)
+            kept.append(belief.estimate())
+    return estimates
+
+
+@pytest.mark.parametrize("start", [START, None])
+@pytest.mark.parametrize("symmetric", [True, False])
+def test_a_summary_by_moments_is_the_exact_summary_up_to_rounding(
+    start: tuple[float, float, float] | None, symmetric: bool
+) -> None:
+    # A uniform start keeps mirror images in the belief on the symmetric map; dropping a
+    # line makes a map without a symmetry centre.
+    fmap = MAP if symmetric else replace(MAP, lines=MAP.lines[1:])
+    assert (fmap.symmetry_centre is None) is not symmetric
+    exact, moments = summaries_side_by_side(fmap, start)
+    assert len(exact) == 300 and any(e.block == "localised" for e in exact)
+    for a, b in zip(exact, moments, strict=True):
+        assert (b.x, b.y, b.spread) == pytest.approx((a.x, a.y, a.spread), abs=1e-9)
+        assert abs(wrap(b.theta - a.theta)) < 1e-9 or a.spread > 1.0
+        assert b.block == a.block
+
+
+def test_the_summary_option_is_checked() -> None:
+    with pytest.raises(ValueError, match="summary"):
+        Localiser(MAP, summary="mean")  # type: ignore[arg-type]

@@ -53,12 +53,15 @@ __all__ = [
     "LazyPoseEstimate",
     "Localiser",
     "LocaliserBlock",
+    "LocaliserSummary",
     "Observation",
     "PoseEstimate",
     "SensorNoise",
 ]
 
 LocaliserBlock = Literal["lost", "uncertain", "localised"]
+#: How a :class:`Localiser` summarises its belief between two measurements.
+LocaliserSummary = Literal["exact", "moments"]
 FloatArray = npt.NDArray[np.float64]
 IntArray = npt.NDArray[np.intp]
 
@@ -102,6 +105,10 @@ POST_NOISE = SensorNoise(0.02, 0.06, math.radians(2.0))
 FEATURE_NOISE = SensorNoise(0.03, 0.08, math.radians(3.0))
 """Line points, corners and the circle centre: painted features are measured less well."""
 
+#: Where ``u², uc, us, v², vc, vs, c², cs, s²`` lie in the flattened 4 × 4 matrix of the
+#: products of ``(u, v, c, s)`` (:meth:`Localiser._belief_moments`).
+_SECOND_MOMENTS = np.array([0, 2, 3, 5, 6, 7, 10, 11, 15], dtype=np.intp)
+
 LINE_KIND = "line"
 """The sighting kind scored against the line-distance grid; the others against points."""
 
@@ -144,6 +151,7 @@ class Localiser:
         confident_spread: float = 0.3,
         confident_heading: float = 0.3,
         lost_spread: float = 1.0,
+        summary: LocaliserSummary = "exact",
     ) -> None:
         """Set the model; the noise defaults match the simulator's vision.
 
@@ -156,8 +164,14 @@ class Localiser:
         ``quality_smoothing``: sensor resetting (see the module notes); ``reset_margin``
         (m): how far outside the bounds a reset pose may lie. ``confident_spread`` (m) and
         ``confident_heading`` (rad): :attr:`confident` below both. ``lost_spread`` (m):
-        :meth:`block` is ``"lost"`` above it.
+        :meth:`block` is ``"lost"`` above it. ``summary``: how the pose, spread and heading
+        spread between two measurements are worked out: ``"exact"`` moves every particle by
+        the pending motion and averages (about 40 array operations per read), ``"moments"``
+        keeps the belief's weighted first and second moments from its last change and moves
+        them (a few float operations per read; the same values up to rounding, about 1e-12).
         """
+        if summary not in ("exact", "moments"):
+            raise ValueError(f"summary: expected 'exact' or 'moments', got {summary!r}")
         if particles < 2:
             raise ValueError(f"particles: need at least 2, got {particles!r}")
         if inflation <= 0.0:
@@ -197,6 +211,10 @@ class Localiser:
         self.confident_spread = float(confident_spread)
         self.confident_heading = float(confident_heading)
         self.lost_spread = float(lost_spread)
+        self.summary = summary
+        self._moments: tuple[Any, ...] | None = None
+        self._moment_rows: FloatArray = np.zeros((4, self.n))
+        self._moment_weights: FloatArray = np.zeros((2, self.n))
         self._centre = field.symmetry_centre
         self._index_landmarks(field)
         self._lines = field.distance_map if field.lines or field.circle_radius else None
@@ -663,6 +681,10 @@ class Localiser:
             result: tuple[float, float, float, float, float] = memo[6]
             return result
         key = (x, y, theta, w, mirror, pending)
+        if self.summary == "moments":
+            result = self._summary_by_moments(x, y, theta, w, mirror, pending)
+            self._summary_memo = (*key, result)
+            return result
         x, y, theta = _moved(x, y, theta, pending, self._cos_sin)
         cos, sin = self._cos_sin(theta)
         if self._centre is None:
@@ -683,6 +705,88 @@ class Localiser:
         result = mx, my, math.atan2(s, c), math.sqrt(max(0.0, var)), heading_spread
         self._summary_memo = (*key, result)
         return result
+
+    def _belief_moments(
+        self, x: FloatArray, y: FloatArray, theta: FloatArray, w: FloatArray, mirror: FloatArray
+    ) -> tuple[float, ...]:
+        """The weighted moments a summary needs, kept for the last belief asked. With
+        ``u, v`` the positions from the weighted mean ``(rx, ry)``, ``c, s`` the cosine and
+        sine of the headings, and the weights split into the particles as they are (H) and
+        their mirror images (T): ``rx, ry``, the sums of H and of T, the H-weighted sums of
+        ``u, v, c, s``, the T-weighted ones, and the w-weighted sums of ``u², uc, us, v², vc,
+        vs, c², cs, s²``."""
+        kept = self._moments
+        if (
+            kept is not None
+            and kept[0] is x
+            and kept[1] is y
+            and kept[2] is theta
+            and kept[3] is w
+            and kept[4] is mirror
+        ):
+            result: tuple[float, ...] = kept[5]
+            return result
+        c, s = self._cos_sin(theta)
+        rx, ry = float(w @ x), float(w @ y)
+        values = self._moment_rows
+        np.subtract(x, rx, out=values[0])
+        np.subtract(y, ry, out=values[1])
+        values[2] = c
+        values[3] = s
+        groups = self._moment_weights
+        if self._centre is None:
+            groups[0] = w
+            groups[1] = 0.0
+        else:
+            here, there, _ = self._weight_split(w, mirror)
+            groups[0] = here
+            groups[1] = there
+        (hu, hv, hc, hs), (tu, tv, tc, ts) = (groups @ values.T).tolist()
+        second = (values * w) @ values.T
+        total_here, total_there = groups.sum(axis=1).tolist()
+        result = (rx, ry, total_here, total_there, hu, hv, hc, hs, tu, tv, tc, ts)
+        result += tuple(second.ravel()[_SECOND_MOMENTS].tolist())
+        self._moments = (x, y, theta, w, mirror, result)
+        return result
+
+    def _summary_by_moments(
+        self,
+        x: FloatArray,
+        y: FloatArray,
+        theta: FloatArray,
+        w: FloatArray,
+        mirror: FloatArray,
+        pending: tuple[float, float, float, float, float],
+    ) -> tuple[float, float, float, float, float]:
+        """:meth:`_summary_of` from the belief's moments: moving every particle by the same
+        ``(dx, dy, dθ)`` in its own frame is linear in ``(x, y, cos θ, sin θ)``, so the means
+        and variances of the moved particles follow from those of the particles."""
+        (rx, ry, here, there, hu, hv, hc, hs, tu, tv, tc, ts, *second) = self._belief_moments(
+            x, y, theta, w, mirror
+        )
+        uu, uc, us, vv, vc, vs, cc, cs, ss = second
+        dx, dy, dtheta, _, _ = pending
+        cx, cy = self._centre if self._centre is not None else (rx, ry)
+        # Moved, each particle's u is u + c·dx − s·dy and its v is v + s·dx + c·dy.
+        here_u = hu + dx * hc - dy * hs
+        here_v = hv + dx * hs + dy * hc
+        there_u = tu + dx * tc - dy * ts
+        there_v = tv + dx * ts + dy * tc
+        sum_uu = uu + dx * dx * cc + dy * dy * ss + 2.0 * (dx * uc - dy * us - dx * dy * cs)
+        sum_vv = vv + dx * dx * ss + dy * dy * cc + 2.0 * (dx * vs + dy * vc + dx * dy * cs)
+        # A mirror image stands at 2·centre − position.
+        mx = rx * (here - there) + 2.0 * cx * there + here_u - there_u
+        my = ry * (here - there) + 2.0 * cy * there + here_v - there_v
+        a, b = mx - rx, 2.0 * cx - mx - rx
+        var = sum_uu - 2.0 * (a * here_u + b * there_u) + a * a * here + b * b * there
+        a, b = my - ry, 2.0 * cy - my - ry
+        var += sum_vv - 2.0 * (a * here_v + b * there_v) + a * a * here + b * b * there
+        signed_c, signed_s = hc - tc, hs - ts
+        cos_turn, sin_turn = math.cos(dtheta), math.sin(dtheta)
+        s = cos_turn * signed_s + sin_turn * signed_c
+        c = cos_turn * signed_c - sin_turn * signed_s
+        heading_spread = math.sqrt(-2.0 * math.log(min(1.0, max(math.hypot(s, c), 1e-300))))
+        return mx, my, math.atan2(s, c), math.sqrt(max(0.0, var)), heading_spread
 
     @property
     def pose(self) -> tuple[float, float, float]:
