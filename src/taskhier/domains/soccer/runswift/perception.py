@@ -36,6 +36,7 @@ from taskhier.perception import (
     BallTracker,
     LazyPoseEstimate,
     Localiser,
+    LocaliserSummary,
     field_map,
 )
 
@@ -289,12 +290,16 @@ class _LocaliserMemory:
     filter: Localiser | None = None
 
 
-def localiser(game: Module, motion: Module, seed: int = 0) -> Module:
+def localiser(
+    game: Module, motion: Module, seed: int = 0, summary: LocaliserSummary = "exact"
+) -> Module:
     """The particle filter over the robot's field pose (posts, lines, corners, the circle and
     odometry). Its block is the whole :class:`PoseEstimate` (lost / uncertain / localised),
     worked out when first read: the filter runs every tick, the behaviours (each every
     third tick, not all in step) read it only in some. Each robot's particles draw from
-    ``seed`` and its player number."""
+    ``seed`` and its player number. ``summary``: the filter's (:class:`Localiser`);
+    ``"moments"`` reads the pose between frames from the belief's moments, the same up to
+    rounding at about a third of the cost."""
 
     def observe(
         m: _LocaliserMemory,
@@ -305,7 +310,9 @@ def localiser(game: Module, motion: Module, seed: int = 0) -> Module:
     ) -> LazyPoseEstimate:
         belief = m.filter
         if belief is None:
-            belief = m.filter = Localiser(field_map(DEFAULT_FIELD), rng=m.seed * 10 + player)
+            belief = m.filter = Localiser(
+                field_map(DEFAULT_FIELD), rng=m.seed * 10 + player, summary=summary
+            )
         if info.placed is not None:
             belief.reset(info.placed.pose, spread=info.placed.spread, heading_spread=0.05)
         belief.predict(moved, 1.0)
@@ -427,8 +434,15 @@ class Senses(NamedTuple):
     gait: Module
 
 
-def senses(team_number: int = 0, *, attack_guess: float = 1.0, seed: int = 0) -> Senses:
-    """The perception modules of a robot of team ``team_number``."""
+def senses(
+    team_number: int = 0,
+    *,
+    attack_guess: float = 1.0,
+    seed: int = 0,
+    localiser_summary: LocaliserSummary = "exact",
+) -> Senses:
+    """The perception modules of a robot of team ``team_number`` (``localiser_summary``: see
+    :func:`localiser`)."""
     game = game_info(team_number, attack_guess)
     motion = odometry(game)
     fallen, cop = fall_detector(), centre_of_pressure()
@@ -437,7 +451,7 @@ def senses(team_number: int = 0, *, attack_guess: float = 1.0, seed: int = 0) ->
         attack=attack_direction(game),
         motion=motion,
         ball=ball_tracker(game, motion),
-        pose=localiser(game, motion, seed),
+        pose=localiser(game, motion, seed, localiser_summary),
         robots=obstacles(game, motion),
         fallen=fallen,
         cop=cop,
