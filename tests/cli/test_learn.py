@@ -4,6 +4,7 @@ import importlib.util
 import json
 import os
 import re
+from collections.abc import Callable
 from pathlib import Path
 
 import pytest
@@ -61,9 +62,83 @@ def test_ctrl_c_saves_the_run_in_a_checkpoint_that_reads_back(tmp_path: Path) ->
     args = ["learn", "taxi", "--steps", "500000", "--eval-every", "500", "--checkpoint"]
     done, _ = interrupt(*args, str(saved), when=lambda _: saved.exists())
     assert done.returncode == INTERRUPTED
-    assert f"interrupted during seed 0; progress saved to {saved}" in done.stderr
+    assert "interrupted during seed 0 in " in done.stderr
+    assert f"; progress saved to {saved}" in done.stderr
     config = RunConfig(domain="taxi", variant="dry", method="maxq", steps=500_000, eval_every=500)
     assert load_progress(saved, config, [0]).current is not None
+
+
+def cpu_seconds(marker: str) -> float:
+    """The CPU time so far of the running process whose command line holds `marker`."""
+    for entry in Path("/proc").iterdir():
+        if not entry.name.isdigit():
+            continue
+        try:
+            if marker.encode() not in (entry / "cmdline").read_bytes():
+                continue
+            fields = (entry / "stat").read_text().rpartition(")")[2].split()
+        except OSError:
+            continue
+        return (int(fields[11]) + int(fields[12])) / os.sysconf("SC_CLK_TCK")
+    return 0.0
+
+
+def once_saved_then_busy(saved: Path, seconds: float) -> Callable[[str], bool]:
+    """A moment: the checkpoint exists, and the process has worked `seconds` of CPU since."""
+    since: list[float] = []
+
+    def moment(_: str) -> bool:
+        if not saved.exists():
+            return False
+        now = cpu_seconds(str(saved))
+        since.append(since[0] if since else now)
+        return now - since[0] >= seconds
+
+    return moment
+
+
+def busy_before_saving(saved: Path, seconds: float) -> Callable[[str], bool]:
+    """A moment: the process has worked `seconds` of CPU and saved no checkpoint yet."""
+    return lambda _: not saved.exists() and cpu_seconds(str(saved)) >= seconds
+
+
+#: Each case: the run, the moment to press Ctrl-C, and what the message must say of it.
+MOMENTS = {
+    "mid-episode": (
+        ["taxi", "--steps", "40000", "--eval-every", "20000"],
+        lambda saved: once_saved_then_busy(saved, 0.6),
+        "in an episode at step ",
+    ),
+    "mid-evaluation": (
+        ["taxi", "--execution", "strict", "--steps", "700", "--eval-every", "100"],
+        lambda saved: once_saved_then_busy(saved, 0.3),
+        "in the evaluation at step ",
+    ),
+    "first evaluation": (
+        ["taxi", "--variant", "rainy-fickle", "--execution", "strict", "--steps", "300"],
+        lambda saved: busy_before_saving(saved, 2.5),
+        "in the first evaluation at step 0",
+    ),
+}
+
+
+@pytest.mark.parametrize("moment", list(MOMENTS))
+def test_a_run_resumed_after_ctrl_c_at_any_moment_is_the_uninterrupted_run(
+    moment: str, tmp_path: Path
+) -> None:
+    run, when, says = MOMENTS[moment]
+    saved = tmp_path / "run.json"
+    args = ["learn", *run, "--json", "--checkpoint", str(saved)]
+    done, _ = interrupt(*args, when=when(saved), timeout=SLOW)
+    assert done.returncode == INTERRUPTED, done.stderr
+    assert says in done.stderr and f"progress saved to {saved}" in done.stderr, done.stderr
+    resumed = taskhier(*args, "--resume", timeout=SLOW)
+    assert resumed.returncode == 0, resumed.stderr
+    whole = taskhier("learn", *run, "--json", timeout=SLOW)
+    mine, theirs = _timeless(resumed.stdout), _timeless(whole.stdout)
+    assert mine["curves"] == theirs["curves"], "the curve lost or doubled a point"
+    assert mine["state_digests"] == theirs["state_digests"], "tables or generators differ"
+    assert mine == theirs
 
 
 def test_options_that_do_not_apply_are_refused(tmp_path: Path) -> None:

@@ -40,17 +40,20 @@ def test_a_resumed_run_equals_the_uninterrupted_run(tmp_path: Path) -> None:
     def save_then_stop(result: RunResult, state: dict[str, Any]) -> None:
         calls.append(result.steps)
         save_progress(path, CONFIG, [], result, state)
-        if len(calls) == 1:
+        if len(calls) == 2:
             raise Stop
 
     with pytest.raises(KeyboardInterrupt):
         train(CONFIG, taxi_problem("rainy"), seed=5, on_checkpoint=save_then_stop)
-    assert len(calls) == 2, "saved at the evaluation, and again on the interruption"
+    assert len(calls) == 3 and calls[0] == 0 and calls[1] == calls[2] >= 2_000, (
+        "saved at each evaluation, and again on the interruption"
+    )
     saved = load(path, asdict(CONFIG))
     resumed = train(CONFIG, taxi_problem("rainy"), seed=5, resume=saved["current"])
     assert resumed.curve == whole.curve
     assert resumed.stored == whole.stored
     assert resumed.steps == whole.steps
+    assert resumed.digest == whole.digest, "tables, visits and generators are the same"
 
 
 def test_checkpoints_are_written_atomically_and_checked(tmp_path: Path) -> None:
@@ -83,7 +86,8 @@ def interrupted(tmp_path_factory: pytest.TempPathFactory) -> dict[str, Any]:
 
     def save_then_stop(result: RunResult, state: dict[str, Any]) -> None:
         save_progress(path, CONFIG, [finished], result, state, seeds=[5, 6])
-        raise Stop
+        if result.steps > 0:
+            raise Stop
 
     with pytest.raises(KeyboardInterrupt):
         train(CONFIG, taxi_problem("rainy"), seed=6, on_checkpoint=save_then_stop)

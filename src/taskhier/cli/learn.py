@@ -335,15 +335,34 @@ def _train_serial(
                     on_progress=advance,
                     on_checkpoint=save_now,
                 )
-            except KeyboardInterrupt:
-                where = f"; progress saved to {args.checkpoint}" if args.checkpoint else ""
-                print(f"taskhier learn: interrupted during seed {run_seed}{where}", file=sys.stderr)
+            except KeyboardInterrupt as stop:
+                print(
+                    f"taskhier learn: interrupted during seed {run_seed}{_where(stop, args)}",
+                    file=sys.stderr,
+                )
                 return False
             finished.append(result)
             if args.checkpoint is not None:
                 save_progress(args.checkpoint, config, finished, None, None, seeds=seeds)
         bar.finish()
     return True
+
+
+def _where(stop: KeyboardInterrupt, args: argparse.Namespace) -> str:
+    """Where a Ctrl-C came and what was saved, as the interruption message ends."""
+    from taskhier.learning.interrupts import Interrupted
+
+    if not isinstance(stop, Interrupted):
+        return ""
+    if stop.moment == "episode":
+        moment = f" in an episode at step {stop.steps}, which ended first"
+    else:
+        moment = f" in the {stop.moment} at step {stop.steps}, which --resume makes again"
+    if args.checkpoint is None:
+        return moment
+    if not stop.saved:
+        return f"{moment}; not saved (Ctrl-C twice in an episode): {args.checkpoint} is as before"
+    return f"{moment}; progress saved to {args.checkpoint}"
 
 
 @dataclass(frozen=True)

@@ -2,11 +2,13 @@
 
 A checkpoint holds every value table, the learner's and the environment's random generators,
 the step and episode counters and the exploration schedule, so that a run resumed from it
-continues exactly as the uninterrupted run would (checkpoints are taken between episodes).
+continues exactly as the uninterrupted run would (checkpoints are taken between episodes:
+see `experiment.train` and `interrupts`).
 """
 
 from __future__ import annotations
 
+import hashlib
 import json
 import math
 import os
@@ -163,6 +165,17 @@ def learner_state(learner: Learner) -> dict[str, Any]:
         "episodes": learner.episodes,
         "exploration": learner.exploration.state(),
     }
+
+
+def digest(state: dict[str, Any]) -> str:
+    """A fingerprint of a `learner_state`: equal for equal states whatever order the
+    entries of a table were first written in."""
+    tables = {
+        table["name"]: sorted(json.dumps(entry) for entry in table["entries"])
+        for table in state["tables"]
+    }
+    canonical = {**state, "tables": dict(sorted(tables.items()))}
+    return hashlib.sha256(json.dumps(canonical, sort_keys=True).encode()).hexdigest()[:16]
 
 
 def restore_learner(learner: Learner, state: dict[str, Any]) -> None:

@@ -19,6 +19,7 @@ from taskhier.learning.evaluate import evaluate
 from taskhier.learning.exploration import Boltzmann, EpsilonGreedy, Exploration
 from taskhier.learning.flat import FlatQLearner
 from taskhier.learning.hrl import HierarchicalLearner
+from taskhier.learning.interrupts import EpisodeGuard, Interrupted
 from taskhier.learning.problem import Problem
 from taskhier.learning.rates import Rate
 
@@ -74,7 +75,10 @@ class RunConfig:
 
 @dataclass
 class RunResult:
-    """One seed's outcome; `curve` holds (primitive steps, greedy mean return) points."""
+    """One seed's outcome; `curve` holds (primitive steps, greedy mean return) points;
+    `digest` fingerprints the learner's state when last noted (tables with their visits,
+    random generators, counters, exploration), so that equal runs can be told apart from
+    runs that only look equal."""
 
     seed: int
     curve: list[tuple[int, float]] = field(default_factory=list)
@@ -82,6 +86,7 @@ class RunResult:
     train_seconds: float = 0.0
     steps: int = 0
     done: bool = False
+    digest: str = ""
 
     @property
     def steps_per_second(self) -> float:
@@ -141,10 +146,16 @@ def train(
     """Train one seed, evaluating the greedy policy every `eval_every` primitive steps.
 
     Evaluations happen at the first episode boundary past each multiple of `eval_every`
-    and are recorded at that multiple, so curves of different seeds share their x values.
+    (and at the start and the end) and are recorded at that multiple, so curves of
+    different seeds share their x values.
 
-    `on_checkpoint(result, state)` is called after every evaluation and, with the state as
-    it stands, when the run is interrupted (Ctrl-C), before the interruption propagates.
+    `on_checkpoint(result, state)` is called after every evaluation and when the run is
+    interrupted (Ctrl-C), always with the state at an episode boundary: a Ctrl-C during an
+    episode is deferred to its end (`interrupts.EpisodeGuard`, taken only with a
+    checkpoint to write), one during an evaluation leaves that evaluation due, and a run
+    resumed from such a state makes it first. So the resumed run is the uninterrupted one,
+    curve, tables and random generators included. The interruption is raised as an
+    `Interrupted` saying where it came.
     """
     learner = build_learner(config, problem, seed)
     result = RunResult(seed)
@@ -153,35 +164,51 @@ def train(
         result.curve = [(int(s), float(v)) for s, v in resume["curve"]]
         result.train_seconds = float(resume["train_seconds"])
     flat = config.method == "flat"
-    next_eval = (learner.steps // config.eval_every + 1) * config.eval_every
-    if not result.curve:
-        result.curve.append((0, _evaluate(config, problem, flat)))
-    try:
-        while learner.steps < config.steps:
-            before = learner.steps
-            started = time.perf_counter()
-            learner.run_episode()
-            result.train_seconds += time.perf_counter() - started
-            if on_progress is not None:
-                on_progress(learner.steps - before)
-            if learner.steps >= next_eval or learner.steps >= config.steps:
-                nominal = min(config.steps, learner.steps // config.eval_every * config.eval_every)
-                result.curve.append((nominal, _evaluate(config, problem, flat)))
-                next_eval = (learner.steps // config.eval_every + 1) * config.eval_every
-                result.steps = learner.steps
-                result.stored = learner.stored_values()
-                if on_checkpoint is not None:
-                    on_checkpoint(result, checkpoint.learner_state(learner))
-    except KeyboardInterrupt:
-        result.steps = learner.steps
-        result.stored = learner.stored_values()
-        if on_checkpoint is not None:
-            on_checkpoint(result, checkpoint.learner_state(learner))
-        raise
-    result.steps = learner.steps
-    result.stored = learner.stored_values()
+    moment = "episode"
+    with EpisodeGuard(on_checkpoint is not None) as guard:
+        try:
+            while True:
+                due = _due(config, learner.steps)
+                if not result.curve or result.curve[-1][0] < due:
+                    moment = "evaluation" if result.curve else "first evaluation"
+                    result.curve.append((due, _evaluate(config, problem, flat)))
+                    state = _note(result, learner)
+                    if on_checkpoint is not None:
+                        on_checkpoint(result, state)
+                if learner.steps >= config.steps:
+                    break
+                moment = "episode"
+                before = learner.steps
+                started = time.perf_counter()
+                with guard.episode():
+                    learner.run_episode()
+                result.train_seconds += time.perf_counter() - started
+                if on_progress is not None:
+                    on_progress(learner.steps - before)
+        except KeyboardInterrupt:
+            saved = on_checkpoint is not None and not guard.torn
+            if saved:
+                on_checkpoint(result, _note(result, learner))  # type: ignore[misc]
+            raise Interrupted(moment, saved, learner.steps) from None
+    _note(result, learner)
     result.done = True
     return result
+
+
+def _due(config: RunConfig, steps: int) -> int:
+    """The nominal steps of the last evaluation a run at `steps` should have made."""
+    if steps >= config.steps:
+        return config.steps
+    return steps // config.eval_every * config.eval_every
+
+
+def _note(result: RunResult, learner: HierarchicalLearner | FlatQLearner) -> dict[str, Any]:
+    """Bring the result up to the learner's state; return that state (for a checkpoint)."""
+    state = checkpoint.learner_state(learner)
+    result.steps = learner.steps
+    result.stored = learner.stored_values()
+    result.digest = checkpoint.digest(state)
+    return state
 
 
 def _evaluate(config: RunConfig, problem: Problem, flat: bool) -> float:
@@ -220,6 +247,7 @@ class Summary:
             "stored_values_seed": None if median is None else median.seed,
             "steps_per_second": _median([r.steps_per_second for r in self.runs]),
             "curves": {str(r.seed): [list(p) for p in r.curve] for r in self.runs},
+            "state_digests": {str(r.seed): r.digest for r in self.runs},
         }
         targets = {"": self.optimum, "_of_hierarchy": self.hierarchy_optimum}
         for suffix, target in targets.items():
@@ -338,6 +366,7 @@ def _read_result(
         ),
         steps=fields.integer(fields.get(data, "steps", where), f"{where}.steps"),
         done=True,
+        digest=fields.text(fields.get(data, "digest", where), f"{where}.digest"),
     )
 
 
@@ -348,4 +377,5 @@ def _result_json(result: RunResult) -> dict[str, Any]:
         "stored": result.stored,
         "train_seconds": result.train_seconds,
         "steps": result.steps,
+        "digest": result.digest,
     }
