@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+import socket
 from pathlib import Path
 
 import pytest
@@ -47,3 +48,8 @@ def test_help_and_refusals() -> None:
     refused("monitor", "--speed", "-1", says="argument --speed")
     refused("monitor", "--team-a", "stand", "--mode", "hierarchical", says="--mode: applies to")
     refused("monitor", "--record", "x.txt", says="--record x.txt")
+    with socket.socket() as taken:
+        taken.bind(("127.0.0.1", 0))
+        taken.listen()
+        port = str(taken.getsockname()[1])
+        refused("monitor", "--port", port, says=f"--port {port}: cannot serve there")
