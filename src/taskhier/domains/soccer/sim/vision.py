@@ -301,12 +301,16 @@ class Vision:
         blockers = self._blockers(view, occluders)
         seen: list[Sighting] = []
         visible_posts: list[tuple[WorldObject, float, float, bool]] = []
+        half_width = cam.horizontal_fov / 2
         for thing in things:
             dx, dy = thing.x - view.x, thing.y - view.y
             distance = math.hypot(dx, dy)
             if distance > cam.ranges.get(thing.kind, cam.max_range):
                 continue
             bearing = _wrap(math.atan2(dy, dx) - view.heading)
+            # _in_view's first test, without the call for the many things beside the image.
+            if abs(_wrap(bearing - head_yaw)) > half_width:
+                continue
             if not self._in_view(view, tilts, distance, bearing, thing.bottom, thing.top):
                 continue
             if _hidden(view, blockers, distance, bearing, thing.top):
