@@ -126,6 +126,7 @@ def run(args: argparse.Namespace) -> int:
         try:
             result, data, how = _play(args, rules, sink, feed, trees)
         except MatchInterrupted as stop:
+            feed.end()
             data = stop.result.to_json()
             data.update(seed=args.seed, team_a=args.team_a, team_b=args.team_b)
             soccer.report(args, stop.result, data, True, ", live")

@@ -143,6 +143,7 @@
       p.belief.setAttribute("display", showBeliefs && b ? "inline" : "none");
       if (b) {
         place(p.ghost, b.x, b.y, b.theta);
+        p.ghost.setAttribute("opacity", { localised: 1, uncertain: 0.6, lost: 0.3 }[b.localiser]);
         for (const [k, v] of Object.entries({ x1: r.x, y1: -r.y, x2: b.x, y2: -b.y })) p.link.setAttribute(k, v.toFixed(3));
         p.seen.setAttribute("display", b.ball ? "inline" : "none");
         p.sight.setAttribute("display", b.ball ? "inline" : "none");
