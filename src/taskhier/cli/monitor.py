@@ -163,9 +163,10 @@ def _play(
 
     sides: list[Any] = []
     every = max(1, round(100 / args.record_rate))
+    first = args.team_a in soccer.HIERARCHY_TEAMS  # only the first hierarchy team is traced
     team_a = soccer.team(args.team_a, mode, trees, sides)
-    team_b = soccer.team(args.team_b, mode, trees, sides)
-    label = "A" if args.team_a in soccer.HIERARCHY_TEAMS else "B"
+    team_b = soccer.team(args.team_b, mode, trees and not first, sides)
+    label = "A" if first else "B"
 
     def tick(world: World) -> None:
         if trees and sides and round(world.time * 100) % every == 0:
