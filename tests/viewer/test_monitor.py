@@ -15,6 +15,7 @@ from taskhier import Engine, Hierarchy, Invoke, Module, Primitive
 from taskhier.viewer import monitor
 from tests.cli.helpers import INTERRUPTED, interrupt
 from tests.viewer.conftest import IMAGES, Tab
+from tests.viewer.test_page import REMOTE
 
 
 def _engine() -> Engine:
@@ -78,6 +79,8 @@ def test_a_watched_engine_commands_what_it_would_unwatched() -> None:
 def test_the_browser_shows_a_watched_engine_live(tab: Tab) -> None:
     engine = _engine()
     with monitor.watch(engine, title="three modules") as live:
+        with urllib.request.urlopen(live.url, timeout=10) as answer:
+            assert not REMOTE.search(answer.read().decode()), "the live page fetches nothing"
         page = tab.open_url(live.url)
         for t in range(1, 4):
             engine.tick({"t": t})
