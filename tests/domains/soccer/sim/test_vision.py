@@ -12,6 +12,7 @@ from taskhier.domains.soccer.sim.vision import (
     MAX_LINE_POINTS,
     TOP_CAMERA,
     Camera,
+    CameraPose,
     FieldFeatures,
     Noise,
     Vision,
@@ -190,3 +191,58 @@ def test_false_detections_come_at_the_set_rate() -> None:
     assert not any(
         clean.observe((0.0, 0.0, 0.0), 0.0, 0.0, [], camera=TOP_CAMERA) for _ in range(500)
     )
+
+
+def visible_line_points_brute_force(
+    eyes: Vision,
+    view: CameraPose,
+    features: FieldFeatures,
+    reach: float,
+    blockers: list[tuple[float, float, float, float]],
+) -> list[int]:
+    """Which line points are in the top camera's image and not behind a robot, testing every
+    robot against every point (what the vision's occlusion test means, without its skips)."""
+    cam = eyes.camera
+    look = view.heading + view.head_yaw
+    half = cam.vertical_fov / 2
+    low, high = view.pitch + cam.tilts[0] - half, view.pitch + cam.tilts[0] + half
+    near = view.height / math.tan(high)
+    far = view.height / math.tan(low) if low > 0.0 else math.inf
+    out = []
+    for i, (px, py) in enumerate(zip(features.line_x, features.line_y, strict=True)):
+        dx, dy = px - view.x, py - view.y
+        d = math.sqrt(dx * dx + dy * dy)
+        if d > reach or dx * math.cos(look) + dy * math.sin(look) < d * math.cos(
+            cam.horizontal_fov / 2
+        ):
+            continue
+        if not near <= d <= far:
+            continue
+        hidden = False
+        for bd, bb, width, _ in blockers:
+            direction = view.heading + bb
+            behind = dx * math.cos(direction) + dy * math.sin(direction) > d * math.cos(width)
+            hidden = hidden or (d > bd and behind)
+        if not hidden:
+            out.append(i)
+    return out
+
+
+def test_line_points_hidden_by_robots_are_those_behind_one_whoever_is_skipped() -> None:
+    # Robots clear of the image, or beyond every line point, skip the occlusion test; the
+    # points left must be exactly those a test of every robot against every point leaves.
+    eyes = vision()
+    features = FieldFeatures.of(DEFAULT_FIELD)
+    rng = np.random.default_rng(5)
+    hidden_some = 0
+    for _ in range(200):
+        x, y, heading = rng.uniform(-3, 3), rng.uniform(-2, 2), rng.uniform(-math.pi, math.pi)
+        view = CameraPose(x, y, heading, rng.uniform(-1.5, 1.5), 0.35, 0.48)
+        robots = [(x + rng.uniform(-3, 3), y + rng.uniform(-3, 3)) for _ in range(5)]
+        blockers = eyes._blockers(view, robots)
+        found, _ = eyes._ground_points(view, (eyes.camera.tilts[0],), blockers, features, 2.5)
+        expected = visible_line_points_brute_force(eyes, view, features, 2.5, blockers)
+        assert found.tolist() == expected
+        unblocked, _ = eyes._ground_points(view, (eyes.camera.tilts[0],), [], features, 2.5)
+        hidden_some += len(unblocked) > len(found)
+    assert hidden_some > 10
