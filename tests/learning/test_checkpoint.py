@@ -124,6 +124,7 @@ def test_other_seeds_are_another_run(tmp_path: Path, interrupted: dict[str, Any]
         ("current.learner.exploration.kind", "boltzmann", "exploration.kind: expected 'epsilon'"),
         ("current.learner.rng.state.inc", 1.5, r"rng.state.inc: expected an integer"),
         ("current.learner.tables.0.entries.0", [1], r"entries\[0\]: expected a \[key, value, vis"),
+        ("current.learner.loops", {}, r"current.learner.loops: expected a list"),
         ("current.seed", 5, "current.seed: expected a seed not yet finished"),
         ("current.learner", None, "current.learner is missing"),
     ],

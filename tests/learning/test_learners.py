@@ -114,3 +114,16 @@ def test_an_unbound_learned_policy_explains_itself() -> None:
     engine = Engine(problem.hierarchy)
     with pytest.raises(ExecutionError, match="no learner has been bound"):
         engine.tick({"cell": 0})
+
+
+def test_a_move_into_a_wall_is_a_known_self_loop_and_never_greedy() -> None:
+    problem = corridor_problem(length=3, door=None)
+    flat = FlatQLearner(problem, alpha=0.5, exploration=EpsilonGreedy(0.5), seed=0)
+    train(flat, 200)
+    left = [a.name for a in flat.actions].index("left")
+    assert flat.loops[(0, left)] is True and flat.loops[(1, left)] is False
+    assert flat.greedy(None, Context(), {"cell": 0}).name == "right"
+    maxq = HierarchicalLearner(corridor_problem(length=6, door=3), alpha=0.5, seed=2)
+    train(maxq, 200)
+    walls = {key for (module, key), flag in maxq.loops.items() if flag}
+    assert walls and all(key[0] == 0 and key[-1] == "left" for key in walls), walls

@@ -19,7 +19,7 @@ from typing import Any, Protocol
 import numpy as np
 
 from taskhier.learning.exploration import Exploration
-from taskhier.learning.tables import ValueTable
+from taskhier.learning.tables import ValueTable, frozen_key, plain_key
 
 FORMAT = "taskhier-checkpoint"
 VERSION = 2
@@ -126,6 +126,13 @@ def check_learner_state(fields: Fields, state: Any, field: str, exploration: str
         _check_rng(fields, fields.get(state, key, field), f"{field}.{key}")
     for key in ("steps", "episodes"):
         fields.integer(fields.get(state, key, field), f"{field}.{key}")
+    loops = fields.items(fields.get(state, "loops", field), f"{field}.loops")
+    for number, entry in enumerate(loops):
+        at = f"{field}.loops[{number}]"
+        pair = fields.items(entry, at)
+        if len(pair) != 2 or not isinstance(pair[1], bool):
+            raise fields.fail(at, "a [key, true or false] pair", entry)
+        _check_key(fields, pair[0], f"{at}[0]")
     where = f"{field}.exploration"
     schedule = fields.mapping(fields.get(state, "exploration", field), where)
     kind = fields.get(schedule, "kind", where)
@@ -150,8 +157,11 @@ class Learner(Protocol):
     steps: int
     episodes: int
     exploration: Exploration
+    loops: dict[Any, bool]
 
     def tables(self) -> list[ValueTable]: ...
+
+    def set_loops(self, loops: dict[Any, bool]) -> None: ...
 
 
 def learner_state(learner: Learner) -> dict[str, Any]:
@@ -164,6 +174,7 @@ def learner_state(learner: Learner) -> dict[str, Any]:
         "steps": learner.steps,
         "episodes": learner.episodes,
         "exploration": learner.exploration.state(),
+        "loops": [[plain_key(key), flag] for key, flag in learner.loops.items()],
     }
 
 
@@ -194,6 +205,7 @@ def restore_learner(learner: Learner, state: dict[str, Any]) -> None:
         learner.steps = int(state["steps"])
         learner.episodes = int(state["episodes"])
         learner.exploration.restore(state["exploration"])
+        learner.set_loops({frozen_key(key): bool(flag) for key, flag in state["loops"]})
     except (KeyError, TypeError, ValueError) as error:
         if isinstance(error, CheckpointError):
             raise

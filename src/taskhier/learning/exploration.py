@@ -9,7 +9,7 @@ from typing import Any, Protocol
 
 import numpy as np
 
-from taskhier.learning.tables import UNTRIED_LIMIT
+from taskhier.learning.tables import LOOPING_LIMIT, UNTRIED_LIMIT
 
 
 class Exploration(Protocol):
@@ -35,9 +35,10 @@ def greedy_index(values: Sequence[float]) -> int:
 
 
 def untried_index(values: Sequence[float]) -> int | None:
-    """The first action never tried, which exploration takes before weighing values."""
+    """The first action never tried, which exploration takes before weighing values (a known
+    self-loop, `tables.LOOPING`, is not one)."""
     for i, value in enumerate(values):
-        if value <= UNTRIED_LIMIT:
+        if LOOPING_LIMIT < value <= UNTRIED_LIMIT:
             return i
     return None
 

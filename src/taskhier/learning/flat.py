@@ -18,7 +18,7 @@ from taskhier.learning.graph import ActionRef, Context, compile_graph, is_learne
 from taskhier.learning.problem import Problem
 from taskhier.learning.rates import Rate
 from taskhier.learning.runner import Deciding, build_engine
-from taskhier.learning.tables import RowTable, ValueTable, known
+from taskhier.learning.tables import LOOPING, RowTable, ValueTable, known, stays_a_loop
 
 
 class FlatQLearner:
@@ -60,6 +60,9 @@ class FlatQLearner:
         self.steps = 0
         self.episodes = 0
         self._last: tuple[list[float], list[int], int] | None = None
+        self._before: Any = None
+        self.loops: dict[tuple[Any, int], bool] = {}
+        self.looping: set[Any] = set()
         self._reward = 0.0
         self._flushing = False
         policy = problem.flat.policy
@@ -68,25 +71,56 @@ class FlatQLearner:
 
     def decide(self, inst: Instance) -> Any:
         """Learn from the last step, then pick the next action in the instance's state."""
-        values, visits = self.table.row(inst.state)
+        state = inst.state
+        values, visits = self.table.row(state)
         last = self._last
         if last is not None:
-            self._update(last, self._reward + self.gamma * known(max(values)))
+            self._note_loop(last[2], state)
+        ranked = self._ranked(state, values)
+        if last is not None:
+            self._update(last, self._reward + self.gamma * known(max(ranked)))
         if self._flushing:
-            return self.actions[greedy_index(values)].action
-        index = self.exploration.pick("flat", values, self.rng)
+            return self.actions[greedy_index(ranked)].action
+        index = self.exploration.pick("flat", ranked, self.rng)
         self._last = (values, visits, index)
+        self._before = state
         return self.actions[index].action
+
+    def _ranked(self, state: Any, values: list[float]) -> list[float]:
+        """The state's values with its known self-loops ranked last (`tables.LOOPING`)."""
+        if state not in self.looping:
+            return values
+        loops = self.loops
+        return [LOOPING if loops.get((state, i)) else v for i, v in enumerate(values)]
+
+    def _note_loop(self, index: int, state: Any) -> None:
+        """Keep whether the last action is a known self-loop in its state (each time it was
+        taken there, the state stayed the same at a cost), as the hierarchical learners do."""
+        before = self._before
+        key = (before, index)
+        now = stays_a_loop(self.loops.get(key), state == before and self._reward < 0)
+        self.loops[key] = now
+        if now:
+            self.looping.add(before)
+        elif before in self.looping and not any(
+            self.loops.get((before, i)) for i in range(len(self.actions))
+        ):
+            self.looping.discard(before)
 
     def _update(self, last: tuple[list[float], list[int], int], target: float) -> None:
         values, visits, index = last
         self.table.learn(values, visits, index, target)
         self._last = None
 
+    def set_loops(self, loops: dict[Any, bool]) -> None:
+        """Put back the known self-loops of a checkpoint."""
+        self.loops = dict(loops)
+        self.looping = {state for (state, _), flag in loops.items() if flag}
+
     def greedy(self, node: Any, ctx: Context, sensors: Mapping[str, Any]) -> ActionRef:
         """The greedy primitive in these sensors (for `LearnedPolicy`)."""
-        values = self.table.peek(self.node.state_of(sensors))
-        return self.actions[greedy_index(values)]
+        state = self.node.state_of(sensors)
+        return self.actions[greedy_index(self._ranked(state, self.table.peek(state)))]
 
     def run_episode(self, max_steps: int | None = None) -> tuple[float, int]:
         """One learning episode; returns (return, primitive steps)."""
@@ -112,6 +146,7 @@ class FlatQLearner:
                 break
         if self._last is not None:
             if terminated:
+                self._note_loop(self._last[2], self.node.state_of(sensors))
                 self._update(self._last, self._reward + self.gamma * 0.0)
             else:
                 self._flushing = True

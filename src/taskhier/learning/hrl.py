@@ -30,7 +30,7 @@ from taskhier.learning.graph import ActionRef, Call, Context, Node, compile_grap
 from taskhier.learning.problem import NoAbstraction, Problem
 from taskhier.learning.rates import Rate
 from taskhier.learning.runner import EngineLearner, Slot
-from taskhier.learning.tables import ValueTable, known
+from taskhier.learning.tables import LOOPING, ValueTable, known, stays_a_loop
 
 METHODS = ("maxq", "smdp")
 _MISSING = object()
@@ -96,6 +96,7 @@ class HierarchicalLearner(EngineLearner):
                 self._index(ref)
         self.root_call = self._call(self.root, Context())
         self.greedy_memo: dict[tuple[Call, tuple[Any, ...]], tuple[int, ActionRef]] = {}
+        self.loops: dict[tuple[str, Any], bool] = {}
         super().__init__(
             problem,
             problem.hierarchy,
@@ -169,6 +170,8 @@ class HierarchicalLearner(EngineLearner):
         store: _Store = call.node.store
         key, leaf = self._keys(call, ref, state)
         if self.smdp:
+            if self.loops and self.loops.get((call.node.name, key)):
+                return LOOPING
             q = store.q
             return q.values.get(key, q.default)
         table = store.internal if internal and store.internal else store.completion
@@ -176,6 +179,8 @@ class HierarchicalLearner(EngineLearner):
         if ref.parts:
             return self._concurrent_value(ref) + completion
         if ref.call is None:
+            if self.loops and self.loops.get((call.node.name, key)):
+                return LOOPING
             leaves = store.leaves
             return leaves.values.get(leaf, leaves.default) + completion
         return self._value(ref.call) + completion
@@ -205,11 +210,19 @@ class HierarchicalLearner(EngineLearner):
         keys = [self._keys(call, r, state) for r in refs]
         if self.smdp:
             q, default = store.q.values, store.q.default
-            return [q.get(key, default) for key, _ in keys]
-        table = store.internal if internal and store.internal else store.completion
-        completion, default = table.values, table.default
-        leaves, zero = store.leaves.values, store.leaves.default
-        return [leaves.get(leaf, zero) + completion.get(key, default) for key, leaf in keys]
+            values = [q.get(key, default) for key, _ in keys]
+        else:
+            table = store.internal if internal and store.internal else store.completion
+            completion, default = table.values, table.default
+            leaves, zero = store.leaves.values, store.leaves.default
+            values = [leaves.get(leaf, zero) + completion.get(key, default) for key, leaf in keys]
+        loops = self.loops
+        if loops:
+            name = call.node.name
+            for i, (key, _) in enumerate(keys):
+                if loops.get((name, key)):
+                    values[i] = LOOPING
+        return values
 
     def _patch(self, call: Call, key: Any, leaf: Any) -> None:
         """After a leaf-level node's update of `key` (and `leaf`), recompute only the kept
@@ -481,6 +494,8 @@ class HierarchicalLearner(EngineLearner):
                     self._changed(node)
         if after is _MISSING:
             after = self._state(node)
+        if ref.primitive and node.learned and not slot.lockstep:
+            self._note_loop(slot, reward, after)
         self._learn(slot, ref, reward, steps, ended, after)
         if node.simple:
             key, leaf = self._keys(slot.call, ref, slot.pending_state)
@@ -488,6 +503,27 @@ class HierarchicalLearner(EngineLearner):
         slot.total += (self.gamma**slot.duration) * reward
         slot.duration += steps
         slot.pending = None
+
+    def _note_loop(self, slot: Slot, reward: float, after: Any) -> None:
+        """Keep whether the primitive just settled is a known self-loop in its state: each
+        time it was taken there, the module's state stayed the same at a cost. Such an
+        action ranks below every other in greedy choices and targets: the module would
+        decide the same again, so repeating it can only lose. (Learned modules outside a
+        ⊗ only: a ⊗ child standing still can let its sibling end the ⊗.)"""
+        assert slot.call is not None and slot.pending is not None
+        key = (slot.node.name, self._keys(slot.call, slot.pending, slot.pending_state)[0])
+        was = self.loops.get(key)
+        now = stays_a_loop(was, after == slot.pending_state and reward < 0)
+        if now != was:
+            self.loops[key] = now
+            if now or was:
+                self._changed(slot.node)
+
+    def set_loops(self, loops: dict[Any, bool]) -> None:
+        """Put back the known self-loops of a checkpoint (every value is recomputed)."""
+        self.loops = dict(loops)
+        for node in self.nodes.values():
+            node.version += 1
 
     def _changed(self, node: Node) -> None:
         for above in node.upward:

@@ -13,11 +13,22 @@ from taskhier.learning.rates import Rate
 UNTRIED = -1e12
 #: Values at or below this hold at least one untried entry.
 UNTRIED_LIMIT = UNTRIED / 2
+#: What a known self-loop reads as (a primitive that, every time it was taken in a state,
+#: left it unchanged at a cost): below untried actions too, since repeating it can only
+#: lose; values at or below LOOPING_LIMIT are such loops.
+LOOPING = -1e15
+LOOPING_LIMIT = LOOPING / 2
 
 
 def known(value: float) -> float:
     """A best value as a target: 0 (the value of knowing nothing) when nothing was tried."""
     return 0.0 if value <= UNTRIED_LIMIT else value
+
+
+def stays_a_loop(was: bool | None, stayed: bool) -> bool:
+    """Whether an action is still a known self-loop after one more outcome (`stayed`: the
+    state did not change and the step cost something); `was` is None before its first."""
+    return stayed if was is None else was and stayed
 
 
 class ValueTable:
@@ -63,14 +74,14 @@ class ValueTable:
         return {
             "name": self.name,
             "default": self.default,
-            "entries": [[_plain(k), v, visits.get(k, 1)] for k, v in self.values.items()],
+            "entries": [[plain_key(k), v, visits.get(k, 1)] for k, v in self.values.items()],
         }
 
     @classmethod
     def from_json(cls, data: dict[str, Any]) -> ValueTable:
         table = cls(str(data["name"]), float(data["default"]))
         for key, value, visits in data["entries"]:
-            frozen = _frozen(key)
+            frozen = frozen_key(key)
             table.values[frozen] = float(value)
             table.visits[frozen] = int(visits)
         return table
@@ -186,13 +197,15 @@ def _pair(key: Hashable) -> tuple[Hashable, str]:
     return pair
 
 
-def _plain(key: Any) -> Any:
+def plain_key(key: Any) -> Any:
+    """A table key as JSON (tuples become lists)."""
     if isinstance(key, tuple):
-        return [_plain(k) for k in key]
+        return [plain_key(k) for k in key]
     return key
 
 
-def _frozen(key: Any) -> Any:
+def frozen_key(key: Any) -> Any:
+    """A key read back from JSON (lists become tuples, so that it is hashable)."""
     if isinstance(key, list):
-        return tuple(_frozen(k) for k in key)
+        return tuple(frozen_key(k) for k in key)
     return key
