@@ -2,6 +2,7 @@
 commands, execution trees, instance states and errors, over hierarchies that use every rule."""
 
 import random
+import re
 from collections.abc import Callable
 from typing import Any
 
@@ -238,8 +239,8 @@ def test_untraced_functions_do_not_trace_and_traced_ones_do() -> None:
     plain = Engine(build_house(), compiled=True)
     traced = Engine(build_house(), trace=True, compiled=True)
     assert "trace" not in generated_source(plain.instance("House/X").run)
-    assert "trace.append((inst" in generated_source(traced.instance("House/X").run)
-    assert "trace[slot] = " in generated_source(traced.instance("House").run)
+    assert "append((inst" in generated_source(traced.instance("House/X").run)
+    assert "append((inst" in generated_source(traced.instance("House").run)
 
 
 def test_a_concurrent_action_of_primitives_stays_running_like_a_primitive() -> None:
@@ -250,3 +251,88 @@ def test_a_concurrent_action_of_primitives_stays_running_like_a_primitive() -> N
         assert engine.root.action is motors
         statuses = engine.record().statuses()
         assert statuses == {"Legs": status, "Legs/m1=1": status, "Legs/m2=2": status}
+
+
+def chains(scheme: Scheme, period: int) -> Hierarchy:
+    """Two chains under one ⊗: each runs through levels with arguments, exits and a
+    period down to a leg of primitives, so that inlining flattens whole chains."""
+
+    def chain(side: str) -> Module:
+        leg = Module(
+            f"{side}Leg",
+            inputs=("@gait", "t"),
+            observe=lambda gait, t: (gait, t % 5),
+            actions=(
+                Concurrent(
+                    Primitive(f"{side}.hip", lambda s: s[0] + s[1], name="hip"),
+                    Primitive(f"{side}.knee", 0.5),
+                ),
+            ),
+        )
+        walk = Module(
+            f"{side}Walk",
+            inputs=("@speed", "phase"),
+            observe=lambda speed, phase: round(speed * phase, 3),
+            actions=(Invoke(leg, gait=lambda s: s / 2),),
+        )
+        stand = Module(f"{side}Stand", actions=(Primitive(f"{side}.hip", 0, name="still"),))
+        go_walk = Invoke(walk, Exit(lambda s: s > 6), speed=lambda s: 1 + s % 3)
+        go_stand = Invoke(stand)
+        body = Module(
+            f"{side}Body",
+            inputs=("mode",),
+            actions=(go_walk, go_stand),
+            policy=lambda mode: go_stand if mode == 3 else go_walk,
+            period=period,
+        )
+        kick = Module(f"{side}Kick", inputs=("@power",), actions=(Invoke(body),))
+        return Module(
+            f"{side}Role", inputs=("ball",), actions=(Invoke(kick, power=lambda b: b * 2),)
+        )
+
+    both = Concurrent(chain("L"), chain("R"), scheme=scheme)
+    root = Module(
+        "Player",
+        inputs=("mode",),
+        actions=(both, NULL),
+        policy=lambda mode: NULL if mode == 4 else both,
+        exits=(Exit(5),),
+    )
+    return Hierarchy(root, sensors=["t", "mode", "phase", "ball"])
+
+
+@pytest.mark.parametrize("mode", ["polling", "hierarchical"])
+@pytest.mark.parametrize("scheme", [Scheme.ALL, Scheme.ANY, Scheme.CONTINUE])
+@pytest.mark.parametrize("period", [1, 3])
+def test_concurrent_chains_with_arguments_exits_and_periods_agree(
+    mode: str, scheme: Scheme, period: int
+) -> None:
+    ticks = noisy(11, 120, mode=[0, 0, 0, 1, 2, 3, 3, 4, 5], phase=[0, 1, 2, 3, 4], ball=[1, 2])
+    agree(lambda: chains(scheme, period), ticks, mode=mode)
+
+
+def test_a_chain_is_one_generated_function() -> None:
+    engine = Engine(chains(Scheme.ALL, 1), compiled=True)
+    source = generated_source(engine.instance("Player/LRole").run)
+    assert "command['L.hip']" in source, "the leg's motors are written four levels up"
+    assert re.search(r"= f\d+\(\)", source) is None, "no child's function is called"
+
+
+def head_with_a_period() -> Hierarchy:
+    track = Concurrent(Primitive("yaw", lambda s: s), Primitive("pitch", 1), name="track")
+    sweep = Concurrent(Primitive("yaw", lambda s: -s), Primitive("pitch", 0), name="sweep")
+    head = Module(
+        "Head",
+        inputs=("seen",),
+        actions=(track, sweep),
+        policy=lambda seen: track if seen > 0 else sweep,
+        exits=(Exit(lambda s: s > 8, Primitive("yaw", 9, name="rest")),),
+        period=3,
+    )
+    root = Module("Root", inputs=("seen",), actions=(Invoke(head),), exits=(Exit(99),))
+    return Hierarchy(root, sensors=["t", "seen"])
+
+
+@pytest.mark.parametrize("mode", ["polling", "hierarchical"])
+def test_a_period_over_concurrent_primitives_agrees(mode: str) -> None:
+    agree(head_with_a_period, noisy(5, 100, seen=[-2, -1, 0, 1, 2, 9, 99]), mode=mode)

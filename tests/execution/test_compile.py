@@ -1,6 +1,10 @@
-"""Generated sensing functions give the same states as the definitions say."""
+"""Generated sensing functions give the same states as the definitions say; generated code
+is shared between engines and can be inlined into its caller."""
 
-from taskhier import NULL, Engine, Hierarchy, Invoke, Module
+from typing import Any
+
+from taskhier import NULL, Engine, Hierarchy, Invoke, Module, Primitive
+from taskhier.execution.compile import Source
 
 
 def test_generated_sensing_matches_every_input_form() -> None:
@@ -29,3 +33,39 @@ def test_generated_sensing_matches_every_input_form() -> None:
     for _ in range(3):
         engine.tick({"a": 0})
     assert engine.root.state == 3 and engine.root.memory == [0, 0, 0]
+
+
+def test_inlining_renames_names_but_not_strings_or_attributes() -> None:
+    src = Source("def run():")
+    src.need("tick", "command")
+    src.add("state = sensors['state']", "sensors")
+    src.add("inst.state = state")
+    src.add('command["it\'s state"] = value(state)', "value")
+    src.add("result = 0")
+    src.add("return result")
+    src.build("run", "<taskhier run Child>", {"inst": None, "value": abs})
+    host = Source("def run():")
+    env: dict[str, Any] = {}
+    src.inline(host, env, {"inst": None, "value": abs}, "outcome")
+    assert [text for _, text, _ in host.lines] == [
+        "i0_state = sensors['state']",
+        "i0_inst.state = i0_state",
+        'command["it\'s state"] = i0_value(i0_state)',
+        "outcome = 0",
+    ]
+    assert [stage for _, _, stage in host.lines][::2] == [
+        ("i0_inst", "sensors"),
+        ("i0_inst", "value"),
+    ]
+    assert host.needs == {"tick", "command"} and set(env) == {"i0_inst", "i0_value"}
+
+
+def test_a_factory_is_shared_by_engines_of_one_hierarchy() -> None:
+    def build() -> Engine:
+        leaf = Module("Leaf", inputs=("a",), actions=(Primitive("m", lambda s: s),))
+        return Engine(Hierarchy(Module("Root", actions=(Invoke(leaf),)), sensors=["a"]))
+
+    first, second = build(), build()
+    assert first.root.run.__code__ is second.root.run.__code__
+    assert first.root.run.__globals__ is second.root.run.__globals__, "one scope per text"
+    assert first.tick({"a": 2}) == {"m": 2} and second.tick({"a": 5}) == {"m": 5}

@@ -4,7 +4,7 @@ from typing import Any
 
 import pytest
 
-from taskhier import NULL, Engine, Exit, Hierarchy, Invoke, Module, Primitive
+from taskhier import NULL, Concurrent, Engine, Exit, Hierarchy, Invoke, Module, Primitive
 from tests.execution.helpers import elapsed_counter, run
 
 
@@ -86,3 +86,33 @@ def test_a_finished_action_is_replaced_at_once_not_at_the_next_period() -> None:
 def test_a_bad_period_is_refused_with_the_module_named(period: Any) -> None:
     with pytest.raises(ValueError, match=r"module M: period must be"):
         Module("M", actions=(NULL,), period=period)
+
+
+@pytest.mark.parametrize("mode", ["polling", "hierarchical"])
+def test_a_chosen_concurrent_action_of_primitives_is_held_for_the_period(mode: str) -> None:
+    """A ⊗ of primitives lasts one tick like a primitive: kept between decisions, and
+    issued again with the current state (a head that tracks or sweeps at 1/3 the rate)."""
+    calls: list[int] = []
+    track = Concurrent(Primitive("yaw", lambda s: s), Primitive("pitch", 1), name="track")
+    sweep = Concurrent(Primitive("yaw", lambda s: -s), Primitive("pitch", 0), name="sweep")
+
+    def policy(seen: int) -> Concurrent:
+        calls.append(seen)
+        return track if seen > 0 else sweep
+
+    head = Module("Head", inputs=("seen",), actions=(track, sweep), policy=policy, period=3)
+    engine = Engine(Hierarchy(head, sensors=["t", "seen"]), mode=mode, trace=True)
+    seen = [1, 0, 0, 0, 2, 3, -1]
+    records = [run(engine, 1, seen=s)[0] for s in seen]
+    assert calls == [1, 0, -1], "decided at ticks 1, 4 and 7 only"
+    assert [r.command for r in records] == [
+        {"yaw": 1, "pitch": 1},
+        {"yaw": 0, "pitch": 1},
+        {"yaw": 0, "pitch": 1},
+        {"yaw": 0, "pitch": 0},
+        {"yaw": -2, "pitch": 0},
+        {"yaw": -3, "pitch": 0},
+        {"yaw": 1, "pitch": 0},
+    ]
+    assert [r.node("Head").action for r in records] == ["track"] * 3 + ["sweep"] * 4  # type: ignore[union-attr]
+    assert [r.node("Head").status for r in records][:2] == ["started", "running"]  # type: ignore[union-attr]

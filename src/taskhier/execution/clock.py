@@ -17,6 +17,8 @@ class Clock(Protocol):
 class StepClock:
     """Simulated time: tick n happens at n × period seconds (deterministic)."""
 
+    __slots__ = ("count", "period")
+
     def __init__(self, period: float = 0.01) -> None:
         if period <= 0:
             raise ValueError(f"StepClock period must be positive, got {period}")
@@ -24,8 +26,8 @@ class StepClock:
         self.count = 0
 
     def tick(self) -> float:
-        self.count += 1
-        return self.count * self.period
+        self.count = count = self.count + 1
+        return count * self.period
 
     def reset(self) -> None:
         self.count = 0

@@ -46,45 +46,27 @@ def generated_source(function: Callable[..., Any]) -> str:
     return str(function.__globals__[SOURCE])
 
 
-Built = tuple[list[tuple["Instance", Callable[[], int]]], dict[Plan, Callable[[], int]]]
-
-
 class Variants:
     """An engine's generated functions, untraced and traced, each set built when first used.
 
-    A parent's function calls its children's functions directly, so switching tracing means
-    swapping every instance's `run` and every plan's `go` together (`use`)."""
+    A parent's function calls (or contains) its children's functions, so switching tracing
+    means swapping every instance's `run` and every plan's `go` together (`use`)."""
 
     def __init__(self, engine: Engine) -> None:
         self.engine = engine
         self.facts = Facts(engine.root)
-        self._built: dict[bool, Built] = {}
+        self._built: dict[bool, Builder] = {}
 
     def use(self, traced: bool) -> None:
         """Install the traced or untraced functions (generating them the first time)."""
         built = self._built.get(traced)
         if built is None:
-            self._built[traced] = self._build(traced)
+            self._built[traced] = Builder(self.engine, self.facts, traced)
             return
-        runs, goes = built
-        for inst, run in runs:
+        for inst, run in built.runs:
             inst.run = run
             for plan in inst.plans.values():  # a goal's plan made since steps itself
-                plan.go = goes.get(plan, plan.step)
-
-    def _build(self, traced: bool) -> Built:
-        facts, engine = self.facts, self.engine
-        runs: list[tuple[Instance, Callable[[], int]]] = []
-        goes: dict[Plan, Callable[[], int]] = {}
-        for inst in reversed(engine.root.walk()):  # children first: parents call them
-            checked = inst in facts.checked
-            for plan in inst.plans.values():
-                plan.go = plan.step
-                _compile_plan(plan, checked)
-                goes[plan] = plan.go
-            inst.run = compile_run(inst, engine, facts, checked, traced)
-            runs.append((inst, inst.run))
-        return runs, goes
+                plan.go = built.goes.get(plan, plan.step)
 
 
 def compile_engine(engine: Engine) -> Variants:
@@ -165,7 +147,7 @@ class Facts:
 
     def instant_only(self, inst: Instance) -> bool:
         """Whether every action the instance may run lasts one tick and always acts."""
-        return all(_instant(a, inst.module.period) for a in self.actions(inst))
+        return all(_instant(a) for a in self.actions(inst))
 
 
 def _own_actions(inst: Instance) -> Iterable[Action]:
@@ -189,29 +171,413 @@ def _invocations(action: Action) -> tuple[Invoke, ...]:
     return ()
 
 
-def _instant(action: Action, period: int) -> bool:
+def _instant(action: Action) -> bool:
     if isinstance(action, Primitive | Null):
         return True
-    return (
-        isinstance(action, Concurrent)
-        and action.scheme is Scheme.ALL
-        and period == 1
-        and not action.invokes()
-    )
+    return isinstance(action, Concurrent) and action.scheme is Scheme.ALL and not action.invokes()
 
 
-# ----------------------------------------------------------------------- leaf plans
-def _compile_plan(plan: Plan, checked: bool) -> None:
-    if isinstance(plan, InvokePlan):
-        plan.go = plan.child.run
-    elif isinstance(plan, PrimitivePlan | NullPlan) or (
-        isinstance(plan, ConcurrentPlan) and plan.instant
-    ):
-        plan.go = _compile_writes(plan, checked)
-    elif isinstance(plan, ConcurrentPlan) and plan.scheme is Scheme.ALL:
-        plan.go = _compile_all(plan, checked)
-    elif isinstance(plan, ConcurrentPlan):
-        plan.go = _compile_concurrent(plan, checked)
+# ----------------------------------------------------------------------- building
+#: The longest body (in lines) inlined into its caller; a longer one is called instead.
+INLINE_LINES = 400
+#: How long a function may grow by inlining before the rest of its callees are called.
+HOST_LINES = 1500
+
+Body = tuple[Source, dict[str, Any]]
+
+
+class Builder:
+    """One variant (traced or not) of every generated function of an engine, built children
+    first; each function's source is kept so that its callers can inline it.
+
+    Where the callee is known when the engine is built (a module's only action, a ⊗'s
+    children, each action a policy may choose), the callee's body is written into the
+    caller instead of a call, so a chain such as walk → legs → motors is one function.
+    The callee keeps its own function for the callers that are not generated (`settle`,
+    a ⊕, a goal's action).
+    """
+
+    def __init__(self, engine: Engine, facts: Facts, traced: bool) -> None:
+        self.engine = engine
+        self.facts = facts
+        self.traced = traced
+        self.bodies: dict[object, Body] = {}  # by instance (its run) and plan (its go)
+        self.senses: dict[Instance, Body] = {}
+        self.runs: list[tuple[Instance, Callable[[], int]]] = []
+        self.goes: dict[Plan, Callable[[], int]] = {}
+        for inst in reversed(engine.root.walk()):  # children first
+            checked = inst in facts.checked
+            for plan in inst.plans.values():
+                plan.go = plan.step
+                self._plan(plan, checked)
+                self.goes[plan] = plan.go
+            inst.run = self._run(inst, checked)
+            self.runs.append((inst, inst.run))
+
+    # ------------------------------------------------------------------- helpers
+    def _fits(self, key: object, src: Source) -> bool:
+        """Whether the body generated for `key` is known and short enough to inline."""
+        body = self.bodies.get(key)
+        if body is None:
+            return False
+        size = len(body[0].lines)
+        return size <= INLINE_LINES and len(src.lines) + size <= HOST_LINES
+
+    def _call(
+        self, src: Source, env: dict[str, Any], key: object, function: Callable[[], int], out: str
+    ) -> None:
+        """Lines that set `out` to what `function()` returns: its body inlined when known
+        and short enough, else a call."""
+        if self._fits(key, src):
+            body, mine = self.bodies[key]
+            body.inline(src, env, mine, out)
+            return
+        name = f"f{len(env)}"
+        env[name] = function
+        src.add(f"{out} = {name}()")
+
+    def _call_of(self, inst: Instance) -> Invoke | None:
+        """The one invocation that can start the instance, if there is only one."""
+        calls = self.facts.calls[inst]
+        return calls[0] if len(calls) == 1 else None
+
+    def _sense(self, src: Source, env: dict[str, Any], inst: Instance) -> None:
+        """The sensing of an input instance, inlined (as its `sense()` does it)."""
+        found = self.senses.get(inst)
+        if found is None:
+            body = Source("def sense():")
+            mine: dict[str, Any] = {"inst": inst, "engine": self.engine}
+            may_exit = self.facts.may_exit(inst)
+            call = self._call_of(inst)
+            sense_lines(body, mine, inst, may_exit=may_exit, call=call, sense=self._sense)
+            body.build("sense", f"{GENERATED}sense {inst.path}>", mine)
+            found = self.senses[inst] = (body, mine)
+        found[0].inline(src, env, found[1], "_")
+
+    def _build(
+        self, src: Source, env: dict[str, Any], key: object, name: str, title: str
+    ) -> Callable[[], int]:
+        function: Callable[[], int] = src.build(name, f"{GENERATED}{title}>", env)
+        self.bodies[key] = (src, env)
+        return function
+
+    # ------------------------------------------------------------------- plans
+    def _plan(self, plan: Plan, checked: bool) -> None:
+        if isinstance(plan, InvokePlan):
+            plan.go = plan.child.run
+            body = self.bodies.get(plan.child)
+            if body is not None:
+                self.bodies[plan] = body
+        elif isinstance(plan, PrimitivePlan | NullPlan) or (
+            isinstance(plan, ConcurrentPlan) and plan.instant
+        ):
+            plan.go = self._writes(plan, checked)
+        elif isinstance(plan, ConcurrentPlan) and plan.scheme is Scheme.ALL:
+            plan.go = self._all(plan, checked)
+        elif isinstance(plan, ConcurrentPlan):
+            plan.go = self._concurrent(plan, checked)
+
+    def _start(self, plan: Plan) -> tuple[Source, dict[str, Any]]:
+        owner = plan.owner
+        env: dict[str, Any] = {"inst": owner, "engine": owner.engine, "plan": plan}
+        return Source("def go():"), env
+
+    def _writes(self, plan: Plan, checked: bool) -> Callable[[], int]:
+        """`go()` of a primitive, null or a ⊗ of primitives: write, and report DONE."""
+        src, env = self._start(plan)
+        _write_lines(src, env, _leaves(plan), checked, "inst.state")
+        src.add("result = 1")
+        src.add("return result")
+        return self._build(src, env, plan, "go", f"go {plan.owner.path} {plan.action.name}")
+
+    def _concurrent(self, plan: ConcurrentPlan, checked: bool) -> Callable[[], int]:
+        """`go()` of an ANY or CONTINUE ⊗: write its primitives, run every child, and leave
+        the rarer endings to `concurrent_end`."""
+        src, env = self._start(plan)
+        env["end"] = concurrent_end
+        _write_lines(src, env, _leaves(plan), checked, "inst.state")
+        outcomes = []
+        for index, kid in enumerate(plan.kids):
+            self._call(src, env, kid, kid.run, f"o{index}")
+            outcomes.append(f"o{index}")
+        if outcomes:
+            src.add(
+                f"result = end(plan, ({', '.join(outcomes)},)) if {' or '.join(outcomes)} else 0"
+            )
+        else:
+            src.add("result = 0")
+        src.add("return result")
+        return self._build(src, env, plan, "go", f"go {plan.owner.path} {plan.action.name}")
+
+    def _all(self, plan: ConcurrentPlan, checked: bool) -> Callable[[], int]:
+        """`go()` of an ALL ⊗ with children (the same as `ConcurrentPlan._step_all`): unless
+        every child's exit holds, the children at their exits wait and the others run. A
+        child that can never exit ends the search for exits (and is sensed in that order)."""
+        src, env = self._start(plan)
+        src.need("tick")
+        _write_lines(src, env, _leaves(plan), checked, "inst.state")
+        exits = [self.facts.may_exit(kid) for kid in plan.kids]
+        for index, kid in enumerate(plan.kids):
+            env[f"k{index}"] = kid
+        if exits[0]:  # otherwise the first child ends the search at once
+            src.add("every = False")
+        opened = 0
+        for index, may_exit in enumerate(exits):
+            if may_exit or index:
+                src.add(f"if k{index}.sensed != tick: k{index}.sense()")
+            if not may_exit:
+                break
+            src.block(f"if k{index}.exit_found is not None:")
+            opened += 1
+        else:
+            src.add("every = True")
+        src.depth -= opened
+        if exits[0]:
+            src.block("if every:")
+            src.add("result = plan._finish_all(plan.kids)")
+            src.end()
+            src.block("else:")
+        for index, (kid, may_exit) in enumerate(zip(plan.kids, exits, strict=True)):
+            if may_exit:
+                src.add(f"if k{index}.sensed != tick: k{index}.sense()")
+                src.block(f"if k{index}.exit_found is None:")
+                self._call(src, env, kid, kid.run, "_")
+                src.end()
+                src.add(f"else: k{index}.wait()")
+            else:
+                self._call(src, env, kid, kid.run, "_")
+        src.add("result = 0")
+        if exits[0]:
+            src.end()
+        src.add("return result")
+        return self._build(src, env, plan, "go", f"go {plan.owner.path} {plan.action.name}")
+
+    # ------------------------------------------------------------------- instances
+    def _run(self, inst: Instance, checked: bool) -> Callable[[], int]:
+        """The generated `run()` of one instance: the same tick as `Instance.interpret`."""
+        traced = self.traced
+        facts = self.facts
+        module = inst.module
+        policy = module.policy
+        may_exit = facts.may_exit(inst)
+        env: dict[str, Any] = {
+            "inst": inst,
+            "engine": self.engine,
+            "plans": inst.plans,
+            "plans_get": inst.plans.get,
+            "switch": inst._switch,
+            "finish": inst._finish,
+            "settle": inst.settle,
+            "resettle": resettle,
+            "STARTED": STARTED,
+            "ACTIVE": ACTIVE,
+            "EXITED": EXITED,
+        }
+        src = Source("def run():")
+        src.need("tick")
+        only = _only_plan(inst)
+        instant = facts.instant_only(inst)
+        free = _free_test(inst, self.engine)
+        simple = only is not None and not may_exit and free == "True"  # always runs `only`
+        needs_state = traced or (policy is not None and not isinstance(policy, InstancePolicy))
+        if simple and instant:
+            needs_state = needs_state or any(leaf.dynamic for leaf in _leaves(only))  # type: ignore[arg-type]
+        src.block("if inst.sensed != tick:")
+        sense_lines(src, env, inst, may_exit=may_exit, call=self._call_of(inst), sense=self._sense)
+        src.end()
+        if needs_state:
+            src.block("else:")
+            src.add("state = inst.state")
+            src.end()
+        if traced:
+            src.need("append")
+            src.add("status = STARTED if inst.started == tick else ACTIVE")
+        if simple:
+            assert only is not None
+            self._simple(src, env, inst, checked, only, instant)
+        else:
+            self._general(src, env, inst, checked, only, instant, may_exit, free)
+        src.add("return result")
+        kind = "traced run" if traced else "run"
+        return self._build(src, env, inst, "run", f"{kind} {inst.path}")
+
+    def _simple(
+        self,
+        src: Source,
+        env: dict[str, Any],
+        inst: Instance,
+        checked: bool,
+        only: Plan,
+        instant: bool,
+    ) -> None:
+        """The tick of a module that runs its one action every tick and cannot exit."""
+        env["only"] = only
+        env["only_action"] = only.action
+        record = "(inst, state, inst.block, only_action, status)"
+        if instant:
+            src.add("if inst.running is not only: inst.running = only")
+            if isinstance(only, PrimitivePlan | NullPlan | ConcurrentPlan):
+                _write_lines(src, env, _leaves(only), checked, "state")
+            else:
+                self._call(src, env, only, only.go, "_")
+            if self.traced:
+                src.add(f"append({record})")
+            src.add("result = 0")
+            return
+        if self.traced:  # this record goes before those of the subtree
+            src.add(f"append({record})")
+        src.add("if inst.running is not only: switch(only)")
+        self._call(src, env, only, only.go, "outcome")
+        src.block("if outcome < 2:" if only.instant else "if outcome == 0:")
+        src.add("result = 0")
+        src.end()
+        src.block("else:")
+        if self.traced:
+            src.add("result = resettle(inst, only, outcome, status)")
+        else:
+            src.add("result = settle(only, outcome, -1, ACTIVE)")
+        src.end()
+
+    def _general(
+        self,
+        src: Source,
+        env: dict[str, Any],
+        inst: Instance,
+        checked: bool,
+        only: Plan | None,
+        instant: bool,
+        may_exit: bool,
+        free: str,
+    ) -> None:
+        """Exits, the decision (per mode and period), then the step of the chosen plan."""
+        traced = self.traced
+        src.add("plan = inst.running")
+        if may_exit:
+            src.add("found = inst.exit_found")
+            if free == "True":
+                src.block("if found is not None:")
+            else:
+                src.add(f"free = {free}")
+                src.block(
+                    "if found is not None and (free or found.action is None "
+                    "or plan.action is found.action):"
+                )
+                free = "free"
+            src.add("act = found.action")
+            src.block("if act is None:")
+            if traced:
+                src.add("append((inst, state, inst.block, None, EXITED))")
+            src.add("finish()")
+            src.add("chosen = None")
+            src.end()
+            src.block("else:")
+            src.add("chosen = plans[act]")
+            src.add("inst.exiting = True")
+            src.end()
+            src.end()
+            src.block("else:" if free == "True" else f"elif {free}:")
+        elif free != "True":
+            src.block(f"if {free}:")
+        _decide_lines(src, env, inst, only)
+        if inst.module.period > 1:
+            src.add("inst.decided = tick")
+        if may_exit:
+            src.add("if chosen is not plan: inst.exiting = False")
+        if may_exit or free != "True":
+            src.end()
+            if free != "True":
+                src.block("else:")
+                src.add("chosen = plan")
+                src.end()
+        if may_exit:
+            src.block("if chosen is None:")
+            src.add("result = 2")
+            src.end()
+            src.block("else:")
+        if instant:
+            self._instant(src, env, inst, only, may_exit)
+        else:
+            self._step(src, env, inst, only, may_exit)
+        if may_exit:
+            src.end()
+
+    def _instant(
+        self, src: Source, env: dict[str, Any], inst: Instance, only: Plan | None, may_exit: bool
+    ) -> None:
+        """A module that only ever issues one-tick actions: nothing to start or stop."""
+        traced = self.traced
+        src.add("if chosen is not plan: inst.running = chosen")
+        self._dispatch(src, env, inst, only, "_")
+        if may_exit:
+            src.block("if inst.exiting:")
+            if traced:
+                src.add("append((inst, state, inst.block, chosen.action, EXITED))")
+            src.add("finish()")
+            src.add("result = 1")
+            src.end()
+            src.block("else:")
+        if traced:
+            src.add("append((inst, state, inst.block, chosen.action, status))")
+        src.add("result = 0")
+        if may_exit:
+            src.end()
+
+    def _step(
+        self, src: Source, env: dict[str, Any], inst: Instance, only: Plan | None, may_exit: bool
+    ) -> None:
+        """Switch to the chosen plan, step it, and leave the rarer endings to `settle`."""
+        if self.traced:  # this record goes before those of the subtree
+            src.add("append((inst, state, inst.block, chosen.action, status))")
+        src.add("if chosen is not plan: switch(chosen)")
+        self._dispatch(src, env, inst, only, "outcome")
+        fast = "outcome == 0 or (outcome == 1 and chosen.instant"
+        fast += " and not inst.exiting)" if may_exit else ")"
+        src.block(f"if {fast}:")
+        src.add("result = 0")
+        src.end()
+        src.block("else:")
+        if self.traced:
+            src.add("result = resettle(inst, chosen, outcome, status)")
+        else:
+            src.add("result = settle(chosen, outcome, -1, ACTIVE)")
+        src.end()
+
+    def _dispatch(
+        self, src: Source, env: dict[str, Any], inst: Instance, only: Plan | None, out: str
+    ) -> None:
+        """``out = chosen.go()``, with the body of each plan the module may choose inlined
+        behind an identity test (a goal's plan, made later, is called)."""
+        plans = [only] if only is not None else list(inst.plans.values())
+        opened = False
+        for plan in plans:
+            if not self._fits(plan, src):
+                continue
+            key = f"q{len(env)}"
+            env[key] = plan
+            src.block(f"{'elif' if opened else 'if'} chosen is {key}:")
+            self._call(src, env, plan, plan.go, out)
+            src.end()
+            opened = True
+        if opened:
+            src.block("else:")
+            src.add(f"{out} = chosen.go()")
+            src.end()
+        else:
+            src.add(f"{out} = chosen.go()")
+
+
+def resettle(inst: Instance, chosen: Plan, outcome: int, status: str) -> int:
+    """`Instance.settle` for a traced generated run, whose record is already in the trace:
+    the instance's last one (its subtree's follow it; the rare path searches, not every
+    tick)."""
+    trace = inst.engine.raw
+    assert trace is not None
+    slot = len(trace) - 1
+    while True:
+        entry = trace[slot]
+        if entry is not None and entry[0] is inst:
+            return inst.settle(chosen, outcome, slot, status)
+        slot -= 1
 
 
 def _leaves(plan: Plan) -> tuple[PrimitivePlan, ...]:
@@ -226,84 +592,20 @@ def _leaves(plan: Plan) -> tuple[PrimitivePlan, ...]:
 def _write_lines(
     src: Source, env: dict[str, Any], leaves: tuple[PrimitivePlan, ...], checked: bool, state: str
 ) -> None:
-    """Lines writing the primitives into ``command`` (a local), with the conflict check
-    only where the structure does not prove the effectors disjoint."""
+    """Lines writing the primitives into ``command``, with the conflict check only where
+    the structure does not prove the effectors disjoint."""
+    if leaves:
+        src.need("command")
     for leaf in leaves:
         key = f"p{len(env)}"
         env[key] = leaf
+        env[key + "v"] = leaf.value
         if checked:
             src.add(f"if {leaf.effector!r} in command: engine.conflict({leaf.effector!r}, {key})")
         if leaf.dynamic:
-            env[key + "v"] = leaf.value
             src.add(f"command[{leaf.effector!r}] = {key}v({state})", "value")
         else:
-            env[key + "v"] = leaf.value
             src.add(f"command[{leaf.effector!r}] = {key}v")
-
-
-def _compile_writes(plan: Plan, checked: bool) -> Callable[[], int]:
-    """`go()` of a primitive, null or a ⊗ of primitives: write, and report DONE."""
-    owner = plan.owner
-    env: dict[str, Any] = {"inst": owner, "engine": owner.engine}
-    src = Source("def go():")
-    leaves = _leaves(plan)
-    if leaves:
-        src.add("command = engine.command")
-        _write_lines(src, env, leaves, checked, "inst.state")
-    src.add("return 1")
-    return src.build("go", f"{GENERATED}go {owner.path} {plan.action.name}>", env)
-
-
-def _compile_concurrent(plan: ConcurrentPlan, checked: bool) -> Callable[[], int]:
-    """`go()` of an ANY or CONTINUE ⊗: write its primitives, run every child, and leave
-    the rarer endings to `concurrent_end`."""
-    owner = plan.owner
-    env: dict[str, Any] = {"inst": owner, "engine": owner.engine, "plan": plan}
-    env["end"] = concurrent_end
-    src = Source("def go():")
-    leaves = _leaves(plan)
-    if leaves:
-        src.add("command = engine.command")
-        _write_lines(src, env, leaves, checked, "inst.state")
-    outcomes = []
-    for index, kid in enumerate(plan.kids):
-        env[f"run{index}"] = kid.run
-        src.add(f"o{index} = run{index}()")
-        outcomes.append(f"o{index}")
-    if outcomes:
-        src.block(f"if not ({' or '.join(outcomes)}):")
-        src.add("return 0")
-        src.end()
-        src.add(f"return end(plan, ({', '.join(outcomes)},))")
-    else:
-        src.add("return 0")
-    return src.build("go", f"{GENERATED}go {owner.path} {plan.action.name}>", env)
-
-
-def _compile_all(plan: ConcurrentPlan, checked: bool) -> Callable[[], int]:
-    """`go()` of an ALL ⊗ with children (the same as `ConcurrentPlan._step_all`): unless
-    every child's exit holds, the children at their exits wait and the others run."""
-    owner = plan.owner
-    env: dict[str, Any] = {"inst": owner, "engine": owner.engine, "plan": plan}
-    src = Source("def go():")
-    leaves = _leaves(plan)
-    if leaves:
-        src.add("command = engine.command")
-        _write_lines(src, env, leaves, checked, "inst.state")
-    src.add("tick = engine.tick_no")
-    for index, kid in enumerate(plan.kids):
-        env[f"k{index}"] = kid
-        env[f"run{index}"] = kid.run
-        src.add(f"if k{index}.sensed != tick: k{index}.sense()")
-        src.block(f"if k{index}.exit_found is not None:")
-    src.add("return plan._finish_all(plan.kids)")
-    src.depth = 1
-    for index in range(len(plan.kids)):
-        src.add(f"if k{index}.sensed != tick: k{index}.sense()")
-        src.add(f"if k{index}.exit_found is None: run{index}()")
-        src.add(f"else: k{index}.wait()")
-    src.add("return 0")
-    return src.build("go", f"{GENERATED}go {owner.path} {plan.action.name}>", env)
 
 
 def concurrent_end(plan: ConcurrentPlan, outcomes: tuple[int, ...]) -> int:
@@ -318,119 +620,6 @@ def concurrent_end(plan: ConcurrentPlan, outcomes: tuple[int, ...]) -> int:
     if finished < len(outcomes):
         return 3
     return 2 if skipped == len(outcomes) and not plan.leaves else 1
-
-
-# ----------------------------------------------------------------------- instances
-def compile_run(
-    inst: Instance, engine: Engine, facts: Facts, checked: bool, traced: bool
-) -> Callable[[], int]:
-    """The generated `run()` of one instance: the same tick as `Instance.interpret`."""
-    module = inst.module
-    policy = module.policy
-    may_exit = facts.may_exit(inst)
-    env: dict[str, Any] = {
-        "inst": inst,
-        "engine": engine,
-        "plans": inst.plans,
-        "plans_get": inst.plans.get,
-        "switch": inst._switch,
-        "finish": inst._finish,
-        "settle": inst.settle,
-        "STARTED": STARTED,
-        "ACTIVE": ACTIVE,
-        "EXITED": EXITED,
-    }
-    src = Source("def run():")
-    src.add("tick = engine.tick_no")
-    needs_state = policy is not None and not isinstance(policy, InstancePolicy)
-    only = _only_plan(inst)
-    instant = facts.instant_only(inst)
-    inline = only if instant and not may_exit else None
-    if inline is not None:
-        needs_state = needs_state or any(leaf.dynamic for leaf in _leaves(inline))
-    _sense_lines(src, env, inst, may_exit, needs_state)
-    if traced:
-        src.add("trace = engine.raw")
-        if not instant:  # children append their records after this one's place
-            src.add("slot = len(trace)")
-            src.add("trace.append(None)")
-        src.add("status = STARTED if inst.fresh else ACTIVE")
-        src.add("inst.fresh = False")
-    record = "trace[slot] = (inst, inst.state, inst.block, {}, {})"
-    if instant:  # nothing below it is traced: its record goes straight to the end
-        record = "trace.append((inst, inst.state, inst.block, {}, {}))"
-    src.add("plan = inst.running")
-    free = _free_test(inst, engine)
-    if may_exit:
-        src.add("found = inst.exit_found")
-        if free == "True":
-            src.block("if found is not None:")
-        else:
-            src.add(f"free = {free}")
-            src.block(
-                "if found is not None and (free or found.action is None "
-                "or plan.action is found.action):"
-            )
-            free = "free"
-        src.add("act = found.action")
-        src.block("if act is None:")
-        src.add("finish()")
-        if traced:
-            src.add(record.format("None", "EXITED"))
-        src.add("return 2")
-        src.end()
-        src.add("chosen = plans[act]")
-        src.add("inst.exiting = True")
-        src.end()
-        src.block("else:" if free == "True" else f"elif {free}:")
-    elif free != "True":
-        src.block(f"if {free}:")
-    _decide_lines(src, env, inst, only)
-    if module.period > 1:
-        src.add("inst.decided = tick")
-    if may_exit:
-        src.add("if chosen is not plan: inst.exiting = False")
-    if may_exit or free != "True":
-        src.end()
-        if free != "True":
-            src.block("else:")
-            src.add("chosen = plan")
-            src.end()
-    if instant:
-        # A module that only ever issues one-tick primitives: nothing to start or stop,
-        # and its one action (without a policy) is written here.
-        src.add("if chosen is not plan: inst.running = chosen")
-        if inline is None:
-            src.add("chosen.go()")
-        elif _leaves(inline):
-            src.add("command = engine.command")
-            _write_lines(src, env, _leaves(inline), checked, "state")
-        if may_exit:
-            src.block("if inst.exiting:")
-            src.add("finish()")
-            if traced:
-                src.add(record.format("chosen.action", "EXITED"))
-            src.add("return 1")
-            src.end()
-        if traced:
-            src.add(record.format("chosen.action", "status"))
-        src.add("return 0")
-    else:
-        src.add("if chosen is not plan: switch(chosen)")
-        src.add("outcome = chosen.go()")
-        fast = "outcome == 0 or (outcome == 1 and chosen.instant"
-        fast += " and not inst.exiting)" if may_exit else ")"
-        src.block(f"if {fast}:")
-        if traced:
-            src.add(record.format("chosen.action", "status"))
-        src.add("return 0")
-        src.end()
-        if traced:
-            src.add("return settle(chosen, outcome, slot, status)")
-        else:
-            src.add("return settle(chosen, outcome, -1, ACTIVE)")
-    kind = "traced run" if traced else "run"
-    return src.build("run", f"{GENERATED}{kind} {inst.path}>", env)
 
 
 def _only_plan(inst: Instance) -> Plan | None:
@@ -448,20 +637,6 @@ def _free_test(inst: Instance, engine: Engine) -> str:
     if period == 1:
         return "plan is None or plan.instant"
     return f"plan is None or (tick - inst.decided >= {period} and plan.instant)"
-
-
-def _sense_lines(
-    src: Source, env: dict[str, Any], inst: Instance, may_exit: bool, needs_state: bool
-) -> None:
-    """Sensing inlined (the lines of `compile.compile_sense`) unless already sensed this tick,
-    leaving the state in ``state`` when the rest of the function needs it."""
-    src.block("if inst.sensed != tick:")
-    sense_lines(src, env, inst, may_exit=may_exit)
-    src.end()
-    if needs_state:
-        src.block("else:")
-        src.add("state = inst.state")
-        src.end()
 
 
 def _decide_lines(src: Source, env: dict[str, Any], inst: Instance, only: Plan | None) -> None:

@@ -10,14 +10,15 @@ lines into each instance's `run()`).
 from __future__ import annotations
 
 import functools
+import re
 from collections.abc import Callable
-from types import CodeType
 from typing import TYPE_CHECKING, Any
 
 from taskhier.core.errors import ExecutionError
 from taskhier.core.hierarchy import ARGUMENT
 
 if TYPE_CHECKING:
+    from taskhier.core.actions import Invoke
     from taskhier.execution.instance import Instance
 
 #: How the file name of every generated function starts (`failures` looks for it).
@@ -28,18 +29,46 @@ STAGES = "__stages__"
 SOURCE = "__source__"
 
 
+#: Where a generated line calls user code: the local (or closure) name of the instance it
+#: runs for, and the stage (`failures.locate` reads both from the failing frame).
+Stage = tuple[str, str]
+#: The names every generated function may read at its top, once: the values are the same
+#: for every instance within one tick, so inlined code shares them with its host.
+PROLOGUE = {
+    "tick": "engine.tick_no",
+    "sensors": "engine.sensors",
+    "command": "engine.command",
+    "append": "engine.raw.append",
+}
+#: Names shared by inlined code and its host (the prologue's, and the engine).
+SHARED = frozenset({*PROLOGUE, "engine"})
+
+
 class Source:
-    """Lines of one generated function, with the stage of the user's code on each line."""
+    """Lines of one generated function, with the stage of the user's code on each line.
+
+    The function is built as a closure: every name in its environment becomes a free
+    variable of a function made by a factory compiled once per distinct text, so the
+    engines of 600 robots share one code object without sharing (and so thrashing) the
+    interpreter's caches for global names. A `Source` can also be inlined into another
+    (`inline`): its names are prefixed, its prologue merged into the host's, and its one
+    ``return result`` becomes the host's variable.
+    """
 
     def __init__(self, header: str) -> None:
-        self.lines = [header]
-        self.stages: dict[int, str] = {}
+        self.header = header
+        self.lines: list[tuple[int, str, Stage | None]] = []
         self.depth = 1
+        self.locals: frozenset[str] = frozenset()
+        self.inlined = 0
+        self.needs: set[str] = set()
+
+    def need(self, *names: str) -> None:
+        """Read these `PROLOGUE` names at the top of the function."""
+        self.needs.update(names)
 
     def add(self, text: str, stage: str | None = None) -> None:
-        self.lines.append("    " * self.depth + text)
-        if stage is not None:
-            self.stages[len(self.lines)] = stage
+        self.lines.append((self.depth, text, None if stage is None else ("inst", stage)))
 
     def block(self, text: str) -> None:
         """A line that opens an indented block (``if …:``); `end()` closes it."""
@@ -49,74 +78,158 @@ class Source:
     def end(self) -> None:
         self.depth -= 1
 
+    def _prologue(self) -> list[str]:
+        return [f"{name} = {value}" for name, value in PROLOGUE.items() if name in self.needs]
+
+    def text(self) -> str:
+        """The function's source text."""
+        lines = [self.header, *("    " + t for t in self._prologue())]
+        lines.extend("    " * d + t for d, t, _ in self.lines)
+        return "\n".join(lines) + "\n"
+
     def build(self, name: str, filename: str, env: dict[str, Any]) -> Callable[[], Any]:
-        text = "\n".join(self.lines) + "\n"
-        env[STAGES] = self.stages
-        env[SOURCE] = text
-        exec(_compiled(text, filename), env)
-        function: Callable[[], Any] = env[name]
+        names = sorted(k for k in env if k.isidentifier())
+        head = [f"def _make_({', '.join(names)}):", "    " + self.header]
+        head.extend("        " + t for t in self._prologue())
+        body = ["    " * (d + 1) + t for d, t, _ in self.lines]
+        stages = {n + len(head) + 1: st for n, st in enumerate(s for _, _, s in self.lines) if st}
+        text = "\n".join([*head, *body, f"    return {name}"]) + "\n"
+        make = _factory(text, filename, tuple(sorted(stages.items())), self.text())
+        function: Callable[[], Any] = make(*(env[n] for n in names))
+        self.locals = frozenset(function.__code__.co_varnames)
         return function
+
+    def inline(self, host: Source, env: dict[str, Any], mine: dict[str, Any], out: str) -> None:
+        """Add this function's body to `host` at its current depth, with its environment
+        `mine` merged into the host's `env` under fresh names, and its result in `out`.
+
+        The body's only ``return`` must be a last ``return result`` (the generators here
+        write them so), or it has none; names in `SHARED` are shared with the host."""
+        prefix = f"i{host.inlined}_"
+        host.inlined += 1
+        host.needs |= self.needs
+        names = {k for k in mine if k.isidentifier()} | self.locals
+        renames = {k: prefix + k for k in names if k not in SHARED}
+        renames["result"] = out
+        for key, value in mine.items():
+            if key in SHARED and key in env:
+                assert env[key] is value, f"inlined {key} differs"
+            elif key.isidentifier():
+                env[renames.get(key, key)] = value
+        table = tuple(sorted(renames.items()))
+        host.lines.extend(_inlined(tuple(self.lines), table, host.depth))
+
+
+@functools.lru_cache(maxsize=4096)
+def _inlined(
+    lines: tuple[tuple[int, str, Stage | None], ...],
+    renames: tuple[tuple[str, str], ...],
+    depth: int,
+) -> tuple[tuple[int, str, Stage | None], ...]:
+    """The lines of a body inlined at `depth`, its final ``return result`` dropped (cached:
+    the engines of 600 robots inline the same bodies)."""
+    table = dict(renames)
+    body = list(lines)
+    if body and body[-1][:2] == (1, "return result"):
+        body.pop()
+    base = depth - 1
+    found = []
+    for indent, text, stage in body:
+        assert not text.startswith("return") and ": return" not in text
+        found.append((indent + base, _renamed(text, table), _moved(stage, table)))
+    return tuple(found)
+
+
+def _moved(stage: Stage | None, renames: dict[str, str]) -> Stage | None:
+    return None if stage is None else (renames.get(stage[0], stage[0]), stage[1])
+
+
+#: A string literal (as `repr` writes them), or a name that is not an attribute.
+_TOKEN = re.compile(r"""('(?:[^'\\]|\\.)*'|"(?:[^"\\]|\\.)*")|(?<![\w.])([A-Za-z_]\w*)""")
+
+
+def _renamed(text: str, renames: dict[str, str]) -> str:
+    """`text` (one generated line) with every name in `renames` replaced, leaving string
+    literals and attribute names (after a dot) alone."""
+
+    def swap(match: re.Match[str]) -> str:
+        name = match.group(2)
+        if name is None:
+            return match.group(0)
+        return renames.get(name, name)
+
+    return _TOKEN.sub(swap, text)
 
 
 @functools.lru_cache(maxsize=8192)
-def _compiled(text: str, filename: str) -> CodeType:
-    """Compiled source, shared by every instance that generates the same text (one robot's
-    hierarchy in 600 engines): one copy of the bytecode, and one compilation."""
-    return compile(text, filename, "exec")
+def _factory(
+    text: str, filename: str, stages: tuple[tuple[int, Stage], ...], shown: str
+) -> Callable[..., Callable[[], Any]]:
+    """The factory of a generated function, compiled once per distinct source text and
+    shared by every instance that generates it (one robot's hierarchy in 600 engines)."""
+    scope: dict[str, Any] = {STAGES: dict(stages), SOURCE: shown}
+    exec(compile(text, filename, "exec"), scope)
+    make: Callable[..., Callable[[], Any]] = scope["_make_"]
+    return make
 
 
 def compile_sense(inst: Instance) -> Callable[[], None]:
     """Build `inst.sense()`: state, block and exit of this tick, memoised by the caller."""
     env: dict[str, Any] = {"inst": inst, "engine": inst.engine}
     src = Source("def sense():")
-    src.add("tick = engine.tick_no")
     sense_lines(src, env, inst, may_exit=True)
     return src.build("sense", f"{GENERATED}sense {inst.path}>", env)
 
 
-def sense_lines(src: Source, env: dict[str, Any], inst: Instance, *, may_exit: bool) -> None:
+def sense_lines(
+    src: Source,
+    env: dict[str, Any],
+    inst: Instance,
+    *,
+    may_exit: bool,
+    call: Invoke | None = None,
+    sense: Callable[[Source, dict[str, Any], Instance], None] | None = None,
+) -> None:
     """The lines that sense `inst` in tick ``tick``: read its inputs into locals, call observe
     and partition once, store state and block, and find the exit that holds (only when
-    `may_exit`: otherwise none can)."""
+    `may_exit`: otherwise none can). `call`, when it is the only invocation that can start
+    the instance, lets its arguments be read without `read_argument`; `sense(src, env,
+    source)`, when given, writes the sensing of an input instance in place of its call."""
     sensors = [
         inst.prefix + s for s in inst.sources if isinstance(s, str) and not s.startswith(ARGUMENT)
     ]
+    src.need("tick")
     if sensors:
         env["missing"] = missing_sensor
         src.block("try:")
     src.add("inst.sensed = tick")
     if sensors:
-        src.add("sensors = engine.sensors")
+        src.need("sensors")
     values = []
     for index, source in enumerate(inst.sources):
         name = f"v{index}"
         values.append(name)
         if isinstance(source, str) and source.startswith(ARGUMENT):
             env["argument"] = read_argument
-            src.add(f"{name} = argument(inst, {source[1:]!r})")
+            _argument_lines(src, env, inst, name, source[1:], call)
+        elif isinstance(source, str) and len(inst.sources) == 1 and inst.observe is None:
+            src.add(f"state = sensors[{inst.prefix + source!r}]", "sensors")
+            values[-1] = "state"
         elif isinstance(source, str):
             src.add(f"{name} = sensors[{inst.prefix + source!r}]", "sensors")
         else:
             env[f"src{index}"] = source
-            src.add(f"if src{index}.sensed != tick: src{index}.sense()")
+            if sense is None:
+                src.add(f"if src{index}.sensed != tick: src{index}.sense()")
+            else:
+                src.block(f"if src{index}.sensed != tick:")
+                sense(src, env, source)
+                src.end()
             src.add(f"{name} = src{index}.block")
-    if inst.observe is None:
-        if not values:
-            src.add("state = None")
-        elif len(values) == 1:
-            src.add(f"state = {values[0]}")
-        else:
-            src.add(f"state = ({', '.join(values)},)")
+    if inst.observe is None and not values and inst.partition is None:
+        src.add("state = None")  # as are inst.state and inst.block, always
     else:
-        env["observe"] = inst.observe
-        args = ", ".join(["inst.memory", *values] if inst.uses_memory else values)
-        src.add(f"state = observe({args})", "observe")
-    src.add("inst.state = state")
-    if inst.partition is None:
-        src.add("inst.block = state")
-    else:
-        env["partition"] = inst.partition
-        src.add("inst.block = partition(state)", "partition")
+        _state_lines(src, env, inst, values)
     if may_exit:
         src.block("for ex in inst.exits:")
         src.add("if ex.test(state):", "exit")
@@ -134,6 +247,54 @@ def sense_lines(src: Source, env: dict[str, Any], inst: Instance, *, may_exit: b
         src.add(f"missing(inst, {tuple(sensors)!r}, error)")
         src.add("raise")
         src.end()
+
+
+def _state_lines(src: Source, env: dict[str, Any], inst: Instance, values: list[str]) -> None:
+    """State from the inputs' values (through `observe`), and the block from the state."""
+    if inst.observe is None:
+        if not values:
+            src.add("state = None")
+        elif values == ["state"]:
+            pass
+        elif len(values) == 1:
+            src.add(f"state = {values[0]}")
+        else:
+            src.add(f"state = ({', '.join(values)},)")
+    else:
+        env["observe"] = inst.observe
+        args = ", ".join(["inst.memory", *values] if inst.uses_memory else values)
+        src.add(f"state = observe({args})", "observe")
+    if inst.partition is None:
+        src.add("inst.state = inst.block = state")
+    else:
+        src.add("inst.state = state")
+        env["partition"] = inst.partition
+        src.add("inst.block = partition(state)", "partition")
+
+
+def _argument_lines(
+    src: Source, env: dict[str, Any], inst: Instance, name: str, param: str, call: Invoke | None
+) -> None:
+    """``name = `` the argument `param` of the instance's invocation: straight from `call`
+    while it is the invocation running (the same as `read_argument`, without the call)."""
+    generic = f"argument(inst, {param!r})"
+    if call is None or param not in call.params or inst.parent is None:
+        src.add(f"{name} = {generic}", "argument")
+        return
+    value = call.params[param]
+    env["call"] = call
+    env[f"a_{name}"] = value
+    if not callable(value):
+        src.add(f"{name} = a_{name} if inst.call is call else {generic}", "argument")
+        return
+    env["parent"] = inst.parent
+    src.block("if inst.call is call:")
+    src.add("if parent.sensed != tick: parent.sense()")
+    src.add(f"{name} = a_{name}(parent.state)", "argument")
+    src.end()
+    src.block("else:")
+    src.add(f"{name} = {generic}", "argument")
+    src.end()
 
 
 def read_argument(inst: Instance, name: str) -> Any:

@@ -16,7 +16,7 @@ from taskhier.execution.clock import Clock, StepClock
 from taskhier.execution.codegen import Variants, compile_engine
 from taskhier.execution.failures import explain
 from taskhier.execution.instance import EXITED, INTERRUPTED, Instance
-from taskhier.execution.plans import RUNNING, Plan
+from taskhier.execution.plans import Plan
 from taskhier.execution.trace import NodeRecord, TickRecord
 
 RawNode = tuple[Instance, Any, Any, Action | None, str]
@@ -90,7 +90,8 @@ class Engine:
         self._finite = strict
         self.check_sensors = bool(check_sensors)
         self._listeners: tuple[tuple[object, Callable[[Engine], None]], ...] = ()
-        self._bind_tick()
+        if check_sensors:
+            self._bind_tick()
 
     # ----------------------------------------------------------------- running
     def tick(self, sensors: Mapping[str, Any]) -> dict[str, Any]:
@@ -110,7 +111,7 @@ class Engine:
         try:
             if not root.active:
                 root.start(self._root_call)
-            if root.run() != RUNNING:
+            if root.run():  # not RUNNING: the root has finished
                 self.done = True
         except Exception as error:
             failure = explain(error, self.tick_no)
@@ -145,8 +146,8 @@ class Engine:
             self.tick = self._listened_tick  # type: ignore[method-assign]
         elif self.check_sensors:
             self.tick = self._checked_tick  # type: ignore[method-assign]
-        else:
-            vars(self).pop("tick", None)
+        elif "tick" in self.__dict__:
+            del self.tick
 
     def add_listener(self, listener: Callable[[Engine], None]) -> Callable[[], None]:
         """Call `listener(engine)` after every tick from now on, once the tick's command is
@@ -177,11 +178,7 @@ class Engine:
             return
         if self._variants is not None:
             self._variants.use(on)
-        if on:
-            # Untraced compiled runs leave `fresh` set: a tick ends with no instance fresh.
-            for inst in self._by_path.values():
-                inst.fresh = False
-        else:
+        if not on:
             self.raw = None
         self.tracing = on
 
@@ -267,13 +264,19 @@ class Engine:
 
     def record(self) -> TickRecord:
         """The execution tree of the last tick (requires `trace=True`)."""
-        if self.raw is None:
+        raw = self.raw
+        if raw is None:
             if self.tracing:
                 raise ExecutionError("no tick has run since tracing was switched on")
             raise ExecutionError(
                 "tracing is off: build the Engine with trace=True or call set_tracing(True)"
             )
-        return TickRecord.deferred(self.tick_no, self.time, self.raw, dict(self.command), _nodes)
+        record = _new_record(_Recorded)  # no __init__ frame: records are made every tick
+        record._tick = self.tick_no
+        record._time = self.time
+        record._nodes = raw
+        record._command = dict(self.command)
+        return record
 
 
 def _named(listener: Callable[[Engine], None]) -> str:
@@ -311,6 +314,17 @@ def _nodes(raw: list[RawNode | None], command: dict[str, Any]) -> tuple[NodeReco
                         )
                     )
     return tuple(nodes)
+
+
+class _Recorded(TickRecord):
+    """A tick's record as `record()` makes it: the raw tree kept, its NodeRecords made when
+    `nodes` is first read (most ticks of a traced run are never looked at)."""
+
+    __slots__ = ()
+    _convert = staticmethod(_nodes)
+
+
+_new_record = object.__new__
 
 
 def _mode(mode: Mode | str) -> Mode:

@@ -55,8 +55,11 @@ def _stage(frame: FrameType, line: int) -> Where | None:
     if reader is not None:
         return reader(frame.f_locals)
     if code.co_filename.startswith(GENERATED):
-        stage = frame.f_globals[STAGES].get(line)
-        return None if stage is None else (frame.f_globals["inst"], stage)
+        found = frame.f_globals[STAGES].get(line)
+        if found is None:
+            return None
+        name, stage = found  # the instance is a closure variable of the generated function
+        return frame.f_locals[name], stage
     return None
 
 

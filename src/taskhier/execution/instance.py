@@ -57,7 +57,6 @@ class Instance:
         "exit_found",
         "exiting",
         "exits",
-        "fresh",
         "lingering",
         "memory",
         "module",
@@ -74,6 +73,7 @@ class Instance:
         "sense",
         "sensed",
         "sources",
+        "started",
         "state",
         "uses_memory",
     )
@@ -136,7 +136,8 @@ class Instance:
         self.running: Plan | None = None
         self.lingering: Plan | None = None
         self.exiting = False
-        self.fresh = False
+        self.started = _NEVER
+        """The tick of the last start: the instance's status is `STARTED` in that tick."""
         self.active = False
 
     # ----------------------------------------------------------------- building
@@ -301,7 +302,7 @@ class Instance:
         self.running = None
         self.lingering = None
         self.exiting = False
-        self.fresh = True
+        self.started = self.engine.tick_no
         self.active = True
         if self.module.on_start is not None:
             self.module.on_start(self)
@@ -325,8 +326,7 @@ class Instance:
         if trace is not None:
             slot = len(trace)
             trace.append(None)
-        status = STARTED if self.fresh else ACTIVE
-        self.fresh = False
+        status = STARTED if self.started == engine.tick_no else ACTIVE
         found = self.exit_found
         plan = self.running
         if plan is None:
@@ -421,7 +421,6 @@ class Instance:
         if self.running is not None:
             self.running.interrupt()
             self.running = None
-        self.fresh = False
         trace = self.engine.raw
         if trace is not None:
             trace.append((self, self.state, self.block, NULL, WAITING))
@@ -476,12 +475,12 @@ class Instance:
         """Forget all runtime state (a fresh episode); memory is rebuilt by its factory."""
         self.memory = self._new_memory()
         self.state = self.block = None
-        self.sensed = self.decided = _NEVER
+        self.sensed = self.decided = self.started = _NEVER
         self.exits = ()
         self.exit_found = None
         self.call = None
         self.running = self.lingering = None
-        self.exiting = self.fresh = self.active = False
+        self.exiting = self.active = False
         for child in self.children.values():
             if child.parent is self:
                 child.reset()

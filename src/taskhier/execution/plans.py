@@ -198,8 +198,9 @@ class ConcurrentPlan(Plan):
     """⊗: all children at once, ended by the ALL, ANY or CONTINUE termination scheme.
 
     An ALL ⊗ made only of primitives (a robot's motors) completes in the tick it starts, so
-    for an owner that decides every tick it is `instant`, like one primitive: it stays the
-    running plan instead of being dropped, switched to and started again each tick.
+    it is `instant`, like one primitive: it stays the running plan instead of being dropped,
+    switched to and started again each tick, and an owner with a decision period keeps it
+    between decisions as it keeps a primitive.
     """
 
     __slots__ = ("calls", "instant", "kids", "leaves", "scheme")
@@ -218,7 +219,7 @@ class ConcurrentPlan(Plan):
         self.calls = tuple(calls)
         self.leaves = tuple(leaves)
         self.scheme = scheme
-        self.instant = not self.kids and scheme is Scheme.ALL and owner.module.period == 1
+        self.instant = not self.kids and scheme is Scheme.ALL
 
     def start(self) -> None:
         keep = self.scheme is Scheme.CONTINUE

@@ -8,7 +8,7 @@ from dataclasses import dataclass
 from enum import Enum
 from pathlib import Path
 from types import TracebackType
-from typing import IO, Any
+from typing import IO, Any, ClassVar
 
 
 @dataclass(frozen=True, slots=True)
@@ -38,39 +38,21 @@ class TickRecord:
     """The execution tree of one tick and the joint command it produced (immutable).
 
     An engine's `record()` keeps the tick's raw tree and makes its `NodeRecord`s only when
-    `nodes` is first read, so recording every tick costs little when few trees are read.
+    `nodes` is first read (a subclass's `_convert`), so recording every tick costs little
+    when few trees are read.
     """
 
-    __slots__ = ("_command", "_convert", "_nodes", "_raw", "_tick", "_time")
+    __slots__ = ("_command", "_nodes", "_tick", "_time")
+    #: How a subclass turns its raw tree and command into NodeRecords (see `nodes`).
+    _convert: ClassVar[Callable[..., tuple[NodeRecord, ...]] | None] = None
 
     def __init__(
         self, tick: int, time: float, nodes: tuple[NodeRecord, ...], command: dict[str, Any]
     ) -> None:
         self._tick = tick
         self._time = time
-        self._nodes: tuple[NodeRecord, ...] | None = nodes
+        self._nodes: Any = tuple(nodes)
         self._command = command
-        self._raw: Any = None
-        self._convert: Callable[[Any, dict[str, Any]], tuple[NodeRecord, ...]] | None = None
-
-    @classmethod
-    def deferred(
-        cls,
-        tick: int,
-        time: float,
-        raw: Any,
-        command: dict[str, Any],
-        convert: Callable[[Any, dict[str, Any]], tuple[NodeRecord, ...]],
-    ) -> TickRecord:
-        """A record whose nodes are `convert(raw, command)`, made when first read."""
-        record = cls.__new__(cls)
-        record._tick = tick
-        record._time = time
-        record._nodes = None
-        record._command = command
-        record._raw = raw
-        record._convert = convert
-        return record
 
     @property
     def tick(self) -> int:
@@ -91,11 +73,11 @@ class TickRecord:
     def nodes(self) -> tuple[NodeRecord, ...]:
         """The instances that took part in the tick, top-down."""
         nodes = self._nodes
-        if nodes is None:
-            assert self._convert is not None
-            nodes = self._nodes = self._convert(self._raw, self._command)
-            self._raw = self._convert = None
-        return nodes
+        if type(nodes) is not tuple:  # still the raw tree: convert it once
+            convert = type(self)._convert
+            assert convert is not None
+            nodes = self._nodes = convert(nodes, self._command)
+        return nodes  # type: ignore[no-any-return]
 
     def __eq__(self, other: object) -> bool:
         if not isinstance(other, TickRecord):
