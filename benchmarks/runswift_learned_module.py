@@ -166,6 +166,13 @@ def main(argv: list[str] | None = None) -> int:
         metavar="P",
         help="any of hand-coded, table, tree (default: hand-coded and those given a file)",
     )
+    parser.add_argument(
+        "--runs-from",
+        type=Path,
+        metavar="REPORT.json",
+        help="take the matches of the policies not played now from an earlier --json report "
+        "of the same rules and seeds (e.g. the hand-coded team, played while learning)",
+    )
     args = parser.parse_args(argv)
     policies = args.policies or [
         p
@@ -182,6 +189,16 @@ def main(argv: list[str] | None = None) -> int:
     rules = match_rules(args)
     jobs = [(seed, p, rules, args.checkpoint, tree) for seed in range(args.seeds) for p in policies]
     runs = run_jobs(play_one, jobs, args.workers, quiet=args.json, label="matches", ray=args.ray)
+    if args.runs_from is not None:
+        earlier = json.loads(args.runs_from.read_text())
+        same = earlier["header"]["rules"] == header["rules"]
+        if not same or earlier["header"]["seeds"] != args.seeds:
+            raise SystemExit(f"--runs-from {args.runs_from}: other rules or seeds than this run")
+        runs += [r for r in earlier["runs"] if r["policy"] not in policies]
+        played = {*earlier["header"]["policies"], *policies}
+        policies = [p for p in POLICIES if p in played]
+        header["runs_from"] = {"file": str(args.runs_from), "command": earlier["header"]["command"]}
+        header["policies"] = policies
     by: dict[str, list[dict[str, Any]]] = {
         p: [r for r in runs if r["policy"] == p] for p in policies
     }

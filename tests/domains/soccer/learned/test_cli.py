@@ -56,7 +56,7 @@ def test_learn_takes_the_options_of_taskhier_learn(tmp_path: Path) -> None:
         learn(argparse.Namespace(method="maxq", **options))
     assert learn(argparse.Namespace(method="smdp", **options)) == 0
     saved = json.loads((tmp_path / "k.json").read_text())
-    assert saved["alpha"] == 0.2 and saved["epsilon"] == 0.02 and saved["ticks"] >= 300
+    assert saved["alpha"] == 0.05 and saved["epsilon"] == 0.005 and saved["ticks"] >= 300
 
 
 def test_ctrl_c_saves_the_checkpoint(tmp_path: Path) -> None:

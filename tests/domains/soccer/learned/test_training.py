@@ -9,14 +9,18 @@ from taskhier.domains.soccer.learned.training import KickLearner, executed_actio
 
 
 def test_an_update_moves_towards_reward_plus_the_best_next_value() -> None:
-    learner = KickLearner(alpha=0.5, epsilon=0.0, kick_prior=-1.0)
+    learner = KickLearner(alpha=0.3, epsilon=0.0, kick_prior=-1.0)
     a, b = (1, 1, 1), (2, 2, 2)
     learner.values[b] = [2.0, -1.0, 3.0]
-    learner.learn(a, 0, -0.1, b)
-    assert learner.values[a] == pytest.approx([0.5 * (-0.1 + 3.0), -1.0, -1.0])
+    learner.learn(a, 0, -0.1, b)  # first visit: rate 1, the prior is replaced
+    assert learner.values[a] == pytest.approx([-0.1 + 3.0, -1.0, -1.0])
     learner.learn(a, 2, 4.0, None)  # terminal: no next value
-    assert learner.values[a][2] == pytest.approx(-1.0 + 0.5 * (4.0 + 1.0))
-    assert learner.visits[a] == [1, 0, 1]
+    learner.learn(a, 2, 2.0, None)  # second visit: rate 1/2, the mean of the outcomes
+    assert learner.values[a][2] == pytest.approx(3.0)
+    for _ in range(3):
+        learner.learn(a, 2, 2.0, None)  # visits 3 to 5: rate 1/3, then the floor 0.3
+    assert learner.values[a][2] == pytest.approx(2.0 + (3.0 - 2.0) * (2 / 3) * 0.7 * 0.7)
+    assert learner.visits[a] == [1, 0, 5]
 
 
 def test_the_greedy_policy_kicks_only_where_kicks_were_tried() -> None:

@@ -56,8 +56,8 @@ def learn(args: argparse.Namespace) -> int:
         raise ValueError(
             f"--method {method}: soccer-striker learns with SMDP-Q: give --method smdp"
         )
-    alpha = 0.2 if args.alpha is None else args.alpha
-    epsilon = 0.02 if args.epsilon is None else args.epsilon
+    alpha = 0.05 if args.alpha is None else args.alpha
+    epsilon = 0.005 if args.epsilon is None else args.epsilon
     kick_prior = getattr(args, "kick_prior", -3.0)
     path: Path | None = args.checkpoint
     if path is not None and path.exists() and not (args.resume or args.force):
@@ -137,8 +137,8 @@ def add_train_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--steps", type=int, default=DEFAULT_STEPS, help="simulator ticks")
     parser.add_argument("--seed", type=int, default=0)
     parser.add_argument("--method", choices=("smdp",), default="smdp")
-    parser.add_argument("--alpha", type=float, default=0.2)
-    parser.add_argument("--epsilon", type=float, default=0.02)
+    parser.add_argument("--alpha", type=float, default=0.05, help="the learning rate's floor")
+    parser.add_argument("--epsilon", type=float, default=0.005)
     parser.add_argument("--kick-prior", type=float, default=-3.0, help="kicks' initial value")
     parser.add_argument("--checkpoint", type=Path, metavar="FILE.json")
     parser.add_argument("--save-every", type=int, default=50, metavar="EPISODES")

@@ -1,16 +1,24 @@
 """SMDP-Q for the Striker's kick decision over :class:`~.env.KickEnv`, with a checkpoint of
 the learned values.
 
-Q(cell, a) is kept per table cell of :meth:`~.features.KickView.cell` and updated after
-every decision with the reward the decision collected until the next one (the time it took,
-at :data:`~.env.TIME_COST` a second, and the kick's outcome at the end): Q ← Q + α (r +
-max Q(next) − Q), undiscounted (the time cost is the SMDP's reward rate); a terminated
-episode has no next value, a truncated one keeps it. Exploration is ε-greedy per decision.
+Q(cell, a) is kept per table cell of :meth:`~.features.KickView.cell`. After every decision
+it moves towards the reward the decision collected until the next one (the time it took, at
+:data:`~.env.TIME_COST` a second, and the kick's outcome at the end) plus the best value of
+the next cell: Q ← Q + α (r + max Q(next) − Q), undiscounted (the time cost is the SMDP's
+reward rate). A terminated episode has no next value; a truncated one keeps it. The rate is
+α = max(1/n, ``alpha``) for the n-th visit of (cell, a), so that a kick's value is the mean
+of its outcomes, not pulled towards its initial value.
+
 Values start at 0 for approaching and at ``kick_prior`` (−3) for kicking, below what any
-approach costs, so that the greedy policy starts as the hand-coded one (align, then kick at
-the kick spot) and kicks elsewhere only where ε's tries have shown a kick to be worth more
-(zeros would make every cell's untried kicks look best, and nearly every episode end in a
-first try; −1, about a missed kick's cost, is still above a long approach's value).
+approach costs: the greedy policy starts as the hand-coded one (align, then kick at the kick
+spot), and kicks elsewhere only where tries have shown a kick to be worth more. (Zeros make
+every cell's untried kicks look best, and nearly every episode ends in a first try; −1,
+about a missed kick's cost, is still above a long approach's value.)
+
+Exploration is ε-greedy per decision with a small ε (0.005): the Striker decides every
+30 ms, a hundred times in an approach, and with ε = 0.02 three episodes in four ended in a
+random early kick, so that kicks at the kick spot were hardly ever seen.
+
 In the ``ready`` phase ``approach`` kicks with the Striker's foot, and is learned as that
 kick. The checkpoint also keeps up to :data:`KEEP_VIEWS` observed views per cell, the
 samples a decision tree is distilled from.
@@ -44,8 +52,8 @@ class KickLearner:
     """SMDP-Q values of the kick decision, their visit counts, some observed views per cell,
     and one record per finished episode (the learning curve)."""
 
-    alpha: float = 0.2
-    epsilon: float = 0.02
+    alpha: float = 0.05
+    epsilon: float = 0.005
     seed: int = 0
     kick_prior: float = -3.0
     values: dict[Cell, list[float]] = field(default_factory=dict)
@@ -78,11 +86,13 @@ class KickLearner:
         return greedy_index(self.row(cell))
 
     def learn(self, cell: Cell, action: int, reward: float, after: Cell | None) -> None:
-        """One SMDP-Q update; ``after`` is None at a terminal state."""
+        """One SMDP-Q update, at rate max(1/n, alpha) for the n-th visit; ``after`` is None
+        at a terminal state."""
         target = reward + (0.0 if after is None else max(self.row(after)))
         row = self.values.setdefault(cell, self.fresh_row())
-        row[action] += self.alpha * (target - row[action])
-        self.visits.setdefault(cell, [0] * len(ACTIONS))[action] += 1
+        counts = self.visits.setdefault(cell, [0] * len(ACTIONS))
+        counts[action] += 1
+        row[action] += max(1.0 / counts[action], self.alpha) * (target - row[action])
 
     def note(self, cell: Cell, variables: dict[str, float]) -> None:
         """Keep an observed view of the cell (the first :data:`KEEP_VIEWS`)."""
