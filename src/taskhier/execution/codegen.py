@@ -213,6 +213,8 @@ class Builder:
                 self.goes[plan] = plan.go
             inst.run = self._run(inst, checked)
             self.runs.append((inst, inst.run))
+        self.bodies.clear()  # the sources served inlining; 600 engines must not keep them
+        self.senses.clear()
 
     # ------------------------------------------------------------------- helpers
     def _fits(self, key: object, src: Source) -> bool:
