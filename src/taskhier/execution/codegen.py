@@ -43,7 +43,8 @@ if TYPE_CHECKING:
 
 def generated_source(function: Callable[..., Any]) -> str:
     """The source text of a generated function (to read what an instance's tick does)."""
-    return str(function.__globals__[SOURCE])
+    factory = str(function.__globals__[SOURCE]).splitlines()[1:-1]  # without the factory
+    return "\n".join(line[4:] for line in factory) + "\n"
 
 
 class Variants:

@@ -25,7 +25,7 @@ if TYPE_CHECKING:
 GENERATED = "<taskhier "
 #: The global of a generated function mapping its line numbers to the user's stage there.
 STAGES = "__stages__"
-#: The global holding a generated function's source text: `generated_source(function)`.
+#: The global holding a generated function's factory text: `generated_source(function)`.
 SOURCE = "__source__"
 
 
@@ -81,20 +81,14 @@ class Source:
     def _prologue(self) -> list[str]:
         return [f"{name} = {value}" for name, value in PROLOGUE.items() if name in self.needs]
 
-    def text(self) -> str:
-        """The function's source text."""
-        lines = [self.header, *("    " + t for t in self._prologue())]
-        lines.extend("    " * d + t for d, t, _ in self.lines)
-        return "\n".join(lines) + "\n"
-
     def build(self, name: str, filename: str, env: dict[str, Any]) -> Callable[[], Any]:
-        names = sorted(k for k in env if k.isidentifier())
+        names = sorted(env)
         head = [f"def _make_({', '.join(names)}):", "    " + self.header]
         head.extend("        " + t for t in self._prologue())
         body = ["    " * (d + 1) + t for d, t, _ in self.lines]
         stages = {n + len(head) + 1: st for n, st in enumerate(s for _, _, s in self.lines) if st}
         text = "\n".join([*head, *body, f"    return {name}"]) + "\n"
-        make = _factory(text, filename, tuple(sorted(stages.items())), self.text())
+        make = _factory(text, filename, tuple(sorted(stages.items())))
         function: Callable[[], Any] = make(*(env[n] for n in names))
         self.locals = frozenset(function.__code__.co_varnames)
         return function
@@ -108,13 +102,13 @@ class Source:
         prefix = f"i{host.inlined}_"
         host.inlined += 1
         host.needs |= self.needs
-        names = {k for k in mine if k.isidentifier()} | self.locals
+        names = mine.keys() | self.locals
         renames = {k: prefix + k for k in names if k not in SHARED}
         renames["result"] = out
         for key, value in mine.items():
             if key in SHARED and key in env:
                 assert env[key] is value, f"inlined {key} differs"
-            elif key.isidentifier():
+            else:
                 env[renames.get(key, key)] = value
         table = tuple(sorted(renames.items()))
         host.lines.extend(_inlined(tuple(self.lines), table, host.depth))
@@ -163,11 +157,11 @@ def _renamed(text: str, renames: dict[str, str]) -> str:
 
 @functools.lru_cache(maxsize=8192)
 def _factory(
-    text: str, filename: str, stages: tuple[tuple[int, Stage], ...], shown: str
+    text: str, filename: str, stages: tuple[tuple[int, Stage], ...]
 ) -> Callable[..., Callable[[], Any]]:
     """The factory of a generated function, compiled once per distinct source text and
     shared by every instance that generates it (one robot's hierarchy in 600 engines)."""
-    scope: dict[str, Any] = {STAGES: dict(stages), SOURCE: shown}
+    scope: dict[str, Any] = {STAGES: dict(stages), SOURCE: text}
     exec(compile(text, filename, "exec"), scope)
     make: Callable[..., Callable[[], Any]] = scope["_make_"]
     return make
