@@ -36,7 +36,9 @@ duration) are timed with `time.perf_counter_ns`, interleaving contenders batch b
 median over batches is reported. The garbage collector stays enabled (as in a control loop) and
 is run between batches. Before timing, the contenders must agree on the command at every tick
 of the feed. Last, shape (d) runs for 1 to 600 robots, one engine per robot as rUNSWift
-runs them, to show that the cost per unit of work does not grow with the number of robots.
+runs them, to show whether the cost per unit of work grows with the number of robots; a
+last run builds as many engines as the largest but ticks only ten of them per step, which
+tells the engines that exist apart from the memory one step touches.
 
 Usage: python benchmarks/tick_overhead.py [--quick] [--json] [--shapes abcde] [--robots 1,10]
 """
@@ -1195,16 +1197,19 @@ def measure_robots(
     feed = soccer_feed()
     _, modules, writes = work_done(soccer_hierarchy(), feed)
     units = modules + writes
-    runs = {}
+    runs: dict[str, Contender] = {}
+    engines: list[Tick] = []
     for n in counts:
         ticks = [Engine(soccer_hierarchy()).tick for _ in range(n)]
-
-        def step(sensors: Sensors, ticks: list[Tick] = ticks) -> Command:
-            for tick in ticks:
-                tick(sensors)
-            return {}
-
-        runs[n] = Contender(f"{n} robots", step, units * n, "work unit")
+        engines = ticks if len(ticks) > len(engines) else engines
+        runs[str(n)] = Contender(f"{n} robots", stepper(ticks), units * n, "work unit")
+    if counts:
+        # The same number of engines in memory as the largest run, but only ten of them
+        # ticked per step: whether the cost grows with the engines that exist or with the
+        # memory one step touches (every robot's instances, once per step).
+        few = engines[:: max(1, len(engines) // 10)][:10]
+        name = f"{len(few)} of {len(engines)}"
+        runs[name] = Contender(f"{name} robots", stepper(few), units * len(few), "work unit")
     for c in runs.values():
         estimate = warm_up(c.tick, feed, warm_s)
         c.per_batch = max(len(feed), int(batch_s * 1e9 / estimate))
@@ -1214,14 +1219,25 @@ def measure_robots(
         for c in order[r % len(order) :] + order[: r % len(order)]:
             gc.collect()
             c.samples.append(run_batch(c.tick, feeds[c.name]) / c.per_batch)
-    out = {str(n): summary(c) for n, c in runs.items()}
-    per = [r["us_per_work_unit"] for r in out.values()]
+    out = {n: summary(c) for n, c in runs.items()}
+    per = [out[str(n)]["us_per_work_unit"] for n in counts]
     return {
         "what": "N engines (one per robot, as in rUNSWift), shape (d), ticked in turn",
         "work_units_per_robot_tick": units,
         "robots": out,
         "spread": max(per) / min(per),
     }
+
+
+def stepper(ticks: list[Tick]) -> Tick:
+    """One simulator step: every robot's engine ticked once on the same sensors."""
+
+    def step(sensors: Sensors) -> Command:
+        for tick in ticks:
+            tick(sensors)
+        return {}
+
+    return step
 
 
 # --------------------------------------------------------------------------- reporting
@@ -1324,7 +1340,7 @@ def targets(
         add(
             "d×N",
             f"cost per work unit within {ROBOT_SPREAD:g}× from 1 to "
-            f"{max(int(n) for n in robots['robots'])} robots",
+            f"{max(int(n) for n in robots['robots'] if n.isdigit())} robots",
             r,
             f"{r:.2f}×",
             r <= ROBOT_SPREAD,
@@ -1382,7 +1398,7 @@ def print_table(report: dict[str, Any]) -> None:
         print(f"(d×N) {robots['what']}")
         for n, r in robots["robots"].items():
             print(
-                f"    {n:>4} robots {r['median_us_per_tick']:>10.1f} µs/step   "
+                f"    {n:>9} robots {r['median_us_per_tick']:>10.1f} µs/step   "
                 f"{r['us_per_work_unit']:.3f} µs / work unit"
             )
         print(f"    spread of µs per work unit: {robots['spread']:.2f}×")
