@@ -372,7 +372,6 @@ class Builder:
             "finish": inst._finish,
             "settle": inst.settle,
             "resettle": resettle,
-            "STARTED": STARTED,
             "ACTIVE": ACTIVE,
             "EXITED": EXITED,
         }
@@ -394,7 +393,6 @@ class Builder:
             src.end()
         if traced:
             src.need("append")
-            src.add("status = STARTED if inst.started == tick else ACTIVE")
         if simple:
             assert only is not None
             self._simple(src, env, inst, checked, only, instant)
@@ -416,7 +414,7 @@ class Builder:
         """The tick of a module that runs its one action every tick and cannot exit."""
         env["only"] = only
         env["only_action"] = only.action
-        record = "(inst, state, inst.block, only_action, status)"
+        record = "(inst, state, inst.block, only_action, inst.started)"
         if instant:
             src.add("if inst.running is not only: inst.running = only")
             if isinstance(only, PrimitivePlan | NullPlan | ConcurrentPlan):
@@ -436,7 +434,7 @@ class Builder:
         src.end()
         src.block("else:")
         if self.traced:
-            src.add("result = resettle(inst, only, outcome, status)")
+            src.add("result = resettle(inst, only, outcome)")
         else:
             src.add("result = settle(only, outcome, -1, ACTIVE)")
         src.end()
@@ -520,7 +518,7 @@ class Builder:
             src.end()
             src.block("else:")
         if traced:
-            src.add("append((inst, state, inst.block, chosen.action, status))")
+            src.add("append((inst, state, inst.block, chosen.action, inst.started))")
         src.add("result = 0")
         if may_exit:
             src.end()
@@ -530,7 +528,7 @@ class Builder:
     ) -> None:
         """Switch to the chosen plan, step it, and leave the rarer endings to `settle`."""
         if self.traced:  # this record goes before those of the subtree
-            src.add("append((inst, state, inst.block, chosen.action, status))")
+            src.add("append((inst, state, inst.block, chosen.action, inst.started))")
         src.add("if chosen is not plan: switch(chosen)")
         self._dispatch(src, env, inst, only, "outcome")
         fast = "outcome == 0 or (outcome == 1 and chosen.instant"
@@ -540,7 +538,7 @@ class Builder:
         src.end()
         src.block("else:")
         if self.traced:
-            src.add("result = resettle(inst, chosen, outcome, status)")
+            src.add("result = resettle(inst, chosen, outcome)")
         else:
             src.add("result = settle(chosen, outcome, -1, ACTIVE)")
         src.end()
@@ -569,7 +567,7 @@ class Builder:
             src.add(f"{out} = chosen.go()")
 
 
-def resettle(inst: Instance, chosen: Plan, outcome: int, status: str) -> int:
+def resettle(inst: Instance, chosen: Plan, outcome: int) -> int:
     """`Instance.settle` for a traced generated run, whose record is already in the trace:
     the instance's last one (its subtree's follow it; the rare path searches, not every
     tick)."""
@@ -579,6 +577,7 @@ def resettle(inst: Instance, chosen: Plan, outcome: int, status: str) -> int:
     while True:
         entry = trace[slot]
         if entry is not None and entry[0] is inst:
+            status = STARTED if inst.started == inst.engine.tick_no else ACTIVE
             return inst.settle(chosen, outcome, slot, status)
         slot -= 1
 

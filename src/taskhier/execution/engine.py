@@ -15,11 +15,11 @@ from taskhier.core.hierarchy import ARGUMENT, Hierarchy
 from taskhier.execution.clock import Clock, StepClock
 from taskhier.execution.codegen import Variants, compile_engine
 from taskhier.execution.failures import explain
-from taskhier.execution.instance import EXITED, INTERRUPTED, Instance
+from taskhier.execution.instance import ACTIVE, EXITED, INTERRUPTED, STARTED, Instance
 from taskhier.execution.plans import Plan
 from taskhier.execution.trace import NodeRecord, TickRecord
 
-RawNode = tuple[Instance, Any, Any, Action | None, str]
+RawNode = tuple[Instance, Any, Any, Action | None, str | int]
 #: Sensor value types that are never NaN or infinite (checked first, for speed).
 _NEVER_NONFINITE = frozenset({int, bool, str, bytes, tuple, list, dict, type(None)})
 #: The module name of the records of primitives issued as parts of a ⊗ (e.g. joint motors).
@@ -284,11 +284,13 @@ def _named(listener: Callable[[Engine], None]) -> str:
     return repr(listener) if name is None else repr(name)
 
 
-def _nodes(raw: list[RawNode | None], command: dict[str, Any]) -> tuple[NodeRecord, ...]:
-    """The NodeRecords of a tick's raw execution tree: one per instance, and one per
+def _nodes(raw: list[RawNode | None], command: dict[str, Any], tick: int) -> tuple[NodeRecord, ...]:
+    """The NodeRecords of tick `tick`'s raw execution tree: one per instance, and one per
     primitive part of a running ⊗ (with the value it wrote)."""
     nodes: list[NodeRecord] = []
-    for inst, state, block, action, status in (n for n in raw if n is not None):
+    for inst, state, block, action, given in (n for n in raw if n is not None):
+        # a generated run records the tick its instance started in place of its status
+        status = given if isinstance(given, str) else STARTED if given == tick else ACTIVE
         nodes.append(
             NodeRecord(
                 path=inst.path,

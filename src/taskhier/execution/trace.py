@@ -76,7 +76,7 @@ class TickRecord:
         if type(nodes) is not tuple:  # still the raw tree: convert it once
             convert = type(self)._convert
             assert convert is not None
-            nodes = self._nodes = convert(nodes, self._command)
+            nodes = self._nodes = convert(nodes, self._command, self._tick)
         return nodes  # type: ignore[no-any-return]
 
     def __eq__(self, other: object) -> bool:
