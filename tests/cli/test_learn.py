@@ -169,7 +169,7 @@ def test_a_fourroom_summary_reports_the_hierarchy_best_beside_the_flat_optimum()
     assert data["optimum"] == -6.14 and data["hierarchy_optimum"] == -6.82
     assert "steps_to_within_0.1_of_hierarchy" in data
     table = taskhier("learn", "fourroom", "--variant", "sequential", *QUICK).stdout
-    assert "hierarchy optimum" in table and "-9" in table
+    assert "hierarchy optimum" in table and "-10.35" in table
 
 
 #: Seconds a few seeds may take on a shared, busy machine (they take one or two when idle).

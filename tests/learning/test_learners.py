@@ -4,14 +4,17 @@ import pytest
 
 from taskhier import Engine, ExecutionError, Exit, Invoke, Module
 from taskhier.domains.corridor import corridor_problem, optimal_return
+from taskhier.domains.fourroom.learning import fourroom_problem, hierarchy_mean_return
 from taskhier.learning import (
     Boltzmann,
     EpsilonGreedy,
     FlatQLearner,
     HierarchicalLearner,
     LearnedPolicy,
+    RunConfig,
     evaluate,
 )
+from taskhier.learning import train as train_seed
 from taskhier.learning.graph import Context
 
 
@@ -127,3 +130,23 @@ def test_a_move_into_a_wall_is_a_known_self_loop_and_never_greedy() -> None:
     train(maxq, 200)
     walls = {key for (module, key), flag in maxq.loops.items() if flag}
     assert walls and all(key[0] == 0 and key[-1] == "left" for key in walls), walls
+
+
+def test_continue_is_learned_as_itself_and_reaches_its_own_exact_best() -> None:
+    """Under CONTINUE the House decides again when a child exits, the other child keeps
+    running (so the House keeps its ⊗), and the exited one is invoked again."""
+    curves = {}
+    for scheme in ("any", "continue"):
+        config = RunConfig(
+            "fourroom",
+            f"concurrent-{scheme}",
+            "maxq",
+            steps=16_000,
+            eval_every=4_000,
+            execution="strict",
+        )
+        curves[scheme] = train_seed(config, fourroom_problem("concurrent", scheme), seed=0).curve
+    best = hierarchy_mean_return("concurrent-continue")
+    assert curves["continue"] != curves["any"], "CONTINUE is not ANY"
+    assert all(value <= best + 1e-9 for _, value in curves["continue"])
+    assert curves["continue"][-1][1] >= best - 0.1, curves["continue"]

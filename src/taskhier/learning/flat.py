@@ -117,7 +117,9 @@ class FlatQLearner:
         self.loops = dict(loops)
         self.looping = {state for (state, _), flag in loops.items() if flag}
 
-    def greedy(self, node: Any, ctx: Context, sensors: Mapping[str, Any]) -> ActionRef:
+    def greedy(
+        self, node: Any, ctx: Context, sensors: Mapping[str, Any], running: tuple[Any, ...] = ()
+    ) -> ActionRef:
         """The greedy primitive in these sensors (for `LearnedPolicy`)."""
         state = self.node.state_of(sensors)
         return self.actions[greedy_index(self._ranked(state, self.table.peek(state)))]
@@ -146,7 +148,6 @@ class FlatQLearner:
                 break
         if self._last is not None:
             if terminated:
-                self._note_loop(self._last[2], self.node.state_of(sensors))
                 self._update(self._last, self._reward + self.gamma * 0.0)
             else:
                 self._flushing = True

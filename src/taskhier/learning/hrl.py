@@ -22,7 +22,7 @@ from __future__ import annotations
 from collections.abc import Mapping
 from typing import Any
 
-from taskhier.core.actions import Concurrent, Invoke, Scheme
+from taskhier.core.actions import Concurrent, Invoke, Null, Scheme
 from taskhier.core.errors import ExecutionError
 from taskhier.execution.instance import Instance
 from taskhier.learning.exploration import EpsilonGreedy, Exploration, greedy_index
@@ -34,6 +34,21 @@ from taskhier.learning.tables import LOOPING, ValueTable, known, stays_a_loop
 
 METHODS = ("maxq", "smdp")
 _MISSING = object()
+
+
+def kept(refs: list[ActionRef], running: list[Invoke | None]) -> list[ActionRef]:
+    """Under CONTINUE the children that did not exit keep running: the parent chooses among
+    the ⊗ actions that invoke each of them the same way (the engine compares invocations
+    by identity), or freely when none does."""
+    if not running:
+        return refs
+    keep = [
+        r
+        for r in refs
+        if r.scheme is Scheme.CONTINUE
+        and all(any(inv is call for inv in r.action.invokes()) for call in running)  # type: ignore[attr-defined]
+    ]
+    return keep or refs
 
 
 class _Store:
@@ -169,9 +184,9 @@ class HierarchicalLearner(EngineLearner):
     def _qvalue(self, call: Call, ref: ActionRef, state: Any, internal: bool) -> float:
         store: _Store = call.node.store
         key, leaf = self._keys(call, ref, state)
+        if self.loops and self.loops.get((call.node.name, key)):
+            return LOOPING
         if self.smdp:
-            if self.loops and self.loops.get((call.node.name, key)):
-                return LOOPING
             q = store.q
             return q.values.get(key, q.default)
         table = store.internal if internal and store.internal else store.completion
@@ -179,8 +194,6 @@ class HierarchicalLearner(EngineLearner):
         if ref.parts:
             return self._concurrent_value(ref) + completion
         if ref.call is None:
-            if self.loops and self.loops.get((call.node.name, key)):
-                return LOOPING
             leaves = store.leaves
             return leaves.values.get(leaf, leaves.default) + completion
         return self._value(ref.call) + completion
@@ -264,10 +277,15 @@ class HierarchicalLearner(EngineLearner):
         call.value_view, call.value_version, call.value = self.view, node.version, best
         return best
 
-    def _greedy(self, call: Call, state: Any) -> tuple[ActionRef, float]:
+    def _greedy(
+        self, call: Call, state: Any, running: list[Invoke | None] | None = None
+    ) -> tuple[ActionRef, float]:
         """The greedy action (internal values, an untried action only when none was tried)
-        and its internal value (0 when nothing was tried)."""
+        and its internal value (0 when nothing was tried); with `running` children of a
+        CONTINUE ⊗, among the ⊗ actions that keep them running."""
         refs = self._options(call, state)
+        if running:
+            refs = kept(refs, running)
         values = self._internal_values(call, refs, state)
         index = greedy_index(values)
         return refs[index], known(values[index])
@@ -299,11 +317,11 @@ class HierarchicalLearner(EngineLearner):
         for ref in node.actions:
             if offered is not None and ref.action not in offered:
                 continue
-            if ref.call is not None and self._ended_at_once(ref.call):
+            if ref.call is not None and self._ended_at_once(ref.call, alone=True):
                 continue
             if ref.parts:
                 ended = [self._ended_at_once(c) for c in ref.part_calls]
-                if all(ended) or (ref.scheme is not Scheme.ALL and any(ended)):
+                if all(ended) or (ref.scheme is Scheme.ANY and any(ended)):
                     continue
             out.append(ref)
         if not out:
@@ -313,9 +331,14 @@ class HierarchicalLearner(EngineLearner):
             )
         return out
 
-    def _ended_at_once(self, call: Call) -> bool:
+    def _ended_at_once(self, call: Call, alone: bool = False) -> bool:
+        """Whether invoking the call now would end it at once: its termination holds with no
+        exit action, or, for a child invoked `alone` (not in a ⊗), with a null one, which
+        would only spend a tick doing nothing and come back to the same decision."""
         ex = call.node.exit_in(call.context, self._state(call.node))
-        return ex is not None and ex.action is None
+        if ex is None:
+            return False
+        return ex.action is None or (alone and isinstance(ex.action, Null))
 
     # ----------------------------------------------------------------- public values
     def _at(self, node: Node, ctx: Context, sensors: Mapping[str, Any]) -> Call:
@@ -338,10 +361,21 @@ class HierarchicalLearner(EngineLearner):
         call = self._at(node, ctx, sensors)
         return self._options(call, self._state(node))
 
-    def greedy(self, node: Node, ctx: Context, sensors: Mapping[str, Any]) -> ActionRef:
+    def greedy(
+        self,
+        node: Node,
+        ctx: Context,
+        sensors: Mapping[str, Any],
+        running: tuple[Invoke | None, ...] = (),
+    ) -> ActionRef:
         """The greedy action of a learned module (internal values), as `LearnedPolicy`
-        asks for it; kept per sensor values until a table below the module changes."""
+        asks for it; kept per sensor values until a table below the module changes. With
+        the invocations of `running` children (of a CONTINUE ⊗ that stopped), among the
+        ⊗ actions that keep them running."""
         call = self._call(node, ctx)
+        if running:
+            self.new_view(sensors)
+            return self._greedy(call, self._state(node), list(running))[0]
         key = (call, tuple(sensors.values()))
         found = self.greedy_memo.get(key)
         if found is not None and found[0] == node.version:
@@ -375,7 +409,7 @@ class HierarchicalLearner(EngineLearner):
         call = slot.call
         assert call is not None
         if node.learned:
-            refs = self._eligible(call, state)
+            refs = kept(self._eligible(call, state), [k.inst.call for k in slot.continuing])
             values = self._internal_values(call, refs, state)
             ref = refs[self.exploration.pick(node.name, values, self.rng)]
         else:
@@ -395,9 +429,19 @@ class HierarchicalLearner(EngineLearner):
         return call.node.fixed_choice(state, call.context, None).action
 
     def begin(self, slot: Slot, ref: ActionRef, state: Any) -> None:
-        """Note the action the slot starts now; open the children it invokes."""
+        """Note the action the slot starts now; open the children it invokes (a child of a
+        CONTINUE ⊗ still running under the same invocation goes on; one not chosen again
+        is interrupted)."""
+        going = set()
+        for kid in slot.continuing:
+            if ref.parts and any(inv is kid.inst.call for inv in ref.action.invokes()):  # type: ignore[attr-defined]
+                going.add(id(kid))
+            else:
+                self.shut(kid)
+        slot.continuing = ()
         slot.pending = ref
         slot.pending_state = state
+        slot.pending_sensors = self.sensors
         slot.seq = [state]
         slot.tick = self.tick
         slot.exit_taken = False
@@ -406,7 +450,8 @@ class HierarchicalLearner(EngineLearner):
             self.open_slot(slot.kids[ref.pos][0], ref.call, False)
         elif ref.parts:
             for kid, call in zip(slot.kids[ref.pos], ref.part_calls, strict=True):
-                self.open_slot(kid, call, True)
+                if id(kid) not in going:
+                    self.open_slot(kid, call, True)
             slot.acc_total = 0.0
             slot.acc_steps = 0
             self.owners.append(slot)
@@ -468,11 +513,17 @@ class HierarchicalLearner(EngineLearner):
         node = slot.node
         if ref.parts:
             kids = [k for k in slot.kids[ref.pos] if k.open]
+            keep = ref.scheme is Scheme.CONTINUE and not (self.terminated or self.flushing)
+            going = []
             for kid in kids:
-                if kid.pending is not None:
+                if keep and kid.inst.active and not kid.exit_taken and not kid.interrupted:
+                    going.append(kid)
+                elif kid.pending is not None:
                     self.settle(kid, kid.exit_taken or self.terminated)
             for kid in kids:
-                self.shut(kid)
+                if kid not in going:
+                    self.shut(kid)
+            slot.continuing = tuple(going)
             reward, steps = slot.acc_total, slot.acc_steps
             self.owners.remove(slot)
             if steps == 0:
@@ -494,8 +545,8 @@ class HierarchicalLearner(EngineLearner):
                     self._changed(node)
         if after is _MISSING:
             after = self._state(node)
-        if ref.primitive and node.learned and not slot.lockstep:
-            self._note_loop(slot, reward, after)
+        if node.learned and not slot.lockstep and not ended:
+            self._note_loop(slot, reward)
         self._learn(slot, ref, reward, steps, ended, after)
         if node.simple:
             key, leaf = self._keys(slot.call, ref, slot.pending_state)
@@ -504,16 +555,17 @@ class HierarchicalLearner(EngineLearner):
         slot.duration += steps
         slot.pending = None
 
-    def _note_loop(self, slot: Slot, reward: float, after: Any) -> None:
-        """Keep whether the primitive just settled is a known self-loop in its state: each
-        time it was taken there, the module's state stayed the same at a cost. Such an
+    def _note_loop(self, slot: Slot, reward: float) -> None:
+        """Keep whether the action just settled (a primitive, a child's invocation or a ⊗)
+        is a known self-loop in its state: each time it was taken there, the sensors were
+        the same when it ended, at a cost, and the module went on. Such an
         action ranks below every other in greedy choices and targets: the module would
         decide the same again, so repeating it can only lose. (Learned modules outside a
         ⊗ only: a ⊗ child standing still can let its sibling end the ⊗.)"""
         assert slot.call is not None and slot.pending is not None
         key = (slot.node.name, self._keys(slot.call, slot.pending, slot.pending_state)[0])
         was = self.loops.get(key)
-        now = stays_a_loop(was, after == slot.pending_state and reward < 0)
+        now = stays_a_loop(was, self.sensors == slot.pending_sensors and reward < 0)
         if now != was:
             self.loops[key] = now
             if now or was:
@@ -551,9 +603,11 @@ class HierarchicalLearner(EngineLearner):
         pseudo = self.problem.pseudo_rewards.get(node.name)
         if ended:
             external = 0.0
-            internal = pseudo(after, call.context.goal) if pseudo is not None else 0.0
+            # An exit action is judged where the exit held, not where it took the module.
+            judged = slot.pending_state if slot.exit_taken else after
+            internal = pseudo(judged, call.context.goal) if pseudo is not None else 0.0
         else:
-            best, internal = self._greedy(call, after)
+            best, internal = self._greedy(call, after, [k.inst.call for k in slot.continuing])
             same = not store.internal
             external = internal if same else known(self._qvalue(call, best, after, False))
         starts = list(enumerate(reversed(seq), 1)) if self.all_states else [(steps, seq[0])]

@@ -4,8 +4,9 @@ from __future__ import annotations
 
 from typing import TYPE_CHECKING, Any, Protocol
 
-from taskhier.core.actions import Action
+from taskhier.core.actions import Action, Invoke
 from taskhier.core.errors import ExecutionError
+from taskhier.execution.engine import Mode
 from taskhier.learning.graph import Context
 
 if TYPE_CHECKING:
@@ -16,7 +17,9 @@ if TYPE_CHECKING:
 class ValueSource(Protocol):
     """What a learned policy asks of its learner."""
 
-    def greedy(self, node: Node, ctx: Context, sensors: Any) -> ActionRef: ...
+    def greedy(
+        self, node: Node, ctx: Context, sensors: Any, running: tuple[Invoke | None, ...] = ()
+    ) -> ActionRef: ...
 
 
 class LearnedPolicy:
@@ -45,4 +48,8 @@ class LearnedPolicy:
                 f"{instance.path}: module {instance.module.name!r} has a learned policy that "
                 "no learner has been bound to yet (build a learner on the problem first)"
             )
-        return learner.greedy(node, Context.of(instance.call), instance.engine.sensors).action
+        running: tuple[Invoke | None, ...] = ()
+        if instance.engine.mode is Mode.HIERARCHICAL:
+            running = tuple(kid.call for kid in instance.children.values() if kid.active)
+        context = Context.of(instance.call)
+        return learner.greedy(node, context, instance.engine.sensors, running).action

@@ -52,12 +52,14 @@ def build_engine(hierarchy: Hierarchy, policies: Mapping[Module, InstancePolicy]
 class Slot:
     """One instance of a node in a learner's engine, and what its open invocation has done:
     the action it started (`pending`) in `pending_state` at `tick`, the states it has been
-    in since (`seq`), its reward when primitive, and its invocation's return and duration."""
+    in since (`seq`), its reward when primitive, its invocation's return and duration, and
+    the children of its last CONTINUE ⊗ that are still running (`continuing`)."""
 
     __slots__ = (
         "acc_steps",
         "acc_total",
         "call",
+        "continuing",
         "duration",
         "exit_taken",
         "inst",
@@ -67,6 +69,7 @@ class Slot:
         "node",
         "open",
         "pending",
+        "pending_sensors",
         "pending_state",
         "reward",
         "seq",
@@ -83,6 +86,7 @@ class Slot:
         self.lockstep = False
         self.pending: ActionRef | None = None
         self.pending_state: Any = None
+        self.pending_sensors: Mapping[str, Any] = {}
         self.seq: list[Any] = []
         self.tick = -1
         self.reward = 0.0
@@ -92,6 +96,7 @@ class Slot:
         self.duration = 0
         self.acc_total = 0.0
         self.acc_steps = 0
+        self.continuing: tuple[Slot, ...] = ()
 
 
 class EngineLearner(ABC):
@@ -162,6 +167,7 @@ class EngineLearner(ABC):
         slot.interrupted = False
         slot.total = 0.0
         slot.duration = 0
+        slot.continuing = ()
         self.open.append(slot)
 
     def shut(self, slot: Slot) -> None:

@@ -234,14 +234,19 @@ def optimal_mean_return() -> float:
 
 def hierarchy_values(scheme: Scheme | str) -> dict[tuple[int, int], float]:
     """Exact optimal values *within* the concurrent hierarchy under one scheme: the House
-    chooses among its rooms' doorway actions, and each ⊗ runs X and Y straight to their goals
-    (CONTINUE is taken as ANY, as the learner runs it)."""
-    every = Scheme(scheme) is Scheme.ALL
+    chooses among its rooms' doorway actions, and each ⊗ runs X and Y straight to their goals.
+    Under CONTINUE a child that exits is invoked again by the House's next decision, which
+    must keep the other running: in this house only the same ⊗ does, so the exited child
+    takes its exit action again each tick until the other exits too."""
+    chosen = Scheme(scheme)
     outcome: dict[tuple[tuple[int, int], int], tuple[float, tuple[int, int], bool]] = {}
     for cell in CELLS:
         room = ROOMS[cell[0] // ROOM, cell[1] // ROOM]
         for index, goals in enumerate(DOORWAYS[room]):
-            outcome[cell, index] = _run_goals(cell, goals, every)
+            if chosen is Scheme.CONTINUE:
+                outcome[cell, index] = _run_continue(cell, goals)
+            else:
+                outcome[cell, index] = _run_goals(cell, goals, chosen is Scheme.ALL)
     value = dict.fromkeys(CELLS, -1e9)
     for _ in range(200):
         for cell in CELLS:
@@ -257,11 +262,16 @@ def hierarchy_values(scheme: Scheme | str) -> dict[tuple[int, int], float]:
 def sequential_values() -> dict[tuple[int, int], float]:
     """Exact optimal values within the sequential hierarchy: the House chooses one of its
     room's axis goals, and the axis invoked runs straight to its target, then takes its exit
-    action (a NULL exit takes no tick: the House chooses again in the same tick)."""
+    action, which takes a tick as every action does (a null one too: the engine's tick
+    then commands nothing). A goal that already holds with a null exit is not offered."""
     outcome: dict[tuple[int, int], list[tuple[float, tuple[int, int], bool]]] = {}
     for cell in CELLS:
         goals = {goal for pair in DOORWAYS[_room(cell)] for goal in enumerate(pair)}
-        outcome[cell] = [_run_axis(cell, axis, target, action) for axis, (target, action) in goals]
+        outcome[cell] = [
+            _run_axis(cell, axis, target, action)
+            for axis, (target, action) in goals
+            if isinstance(action, Primitive) or cell[axis] != target
+        ]
     value = dict.fromkeys(CELLS, -1e9)
     for _ in range(200):
         for cell in CELLS:
@@ -284,7 +294,7 @@ def _run_axis(
         if out:
             return reward, cell, out
     if not isinstance(action, Primitive):
-        return reward, cell, False
+        return reward - 1.0, cell, False
     value = int(action.value)
     cell, out = move(cell, *((value, 0) if axis == 0 else (0, value)))
     return reward - 1.0, cell, out
@@ -320,6 +330,32 @@ def _run_goals(
         if out or final:
             return reward, cell, out
     return reward, cell, False
+
+
+def _run_continue(
+    cell: tuple[int, int], goals: tuple[Goal, Goal]
+) -> tuple[float, tuple[int, int], bool]:
+    """One CONTINUE ⊗ from `cell` until every child has exited in the same tick: a child
+    whose goal holds (its target, or out of its half) takes its exit action (at the target
+    only), the others step towards their targets. In another room the ⊗ is no longer on
+    offer, so the House chooses afresh there (the child still running is interrupted)."""
+    (gx, ax), (gy, ay) = goals
+    reward = 0.0
+    room = _room(cell)
+    for _ in range(4 * SIZE):
+        x, y = cell
+        done_x, done_y = _reach(gx)(x), _reach(gy)(y)
+        dx = _exit_step(x, gx, ax) if done_x else (1 if x < gx else -1)
+        dy = _exit_step(y, gy, ay) if done_y else (1 if y < gy else -1)
+        cell, out = move(cell, dx, dy)
+        reward -= 1.0
+        if out or (done_x and done_y) or _room(cell) != room:
+            return reward, cell, out
+    return reward, cell, False
+
+
+def _exit_step(v: int, goal: int, exit_action: Action) -> int:
+    return int(exit_action.value) if v == goal and isinstance(exit_action, Primitive) else 0
 
 
 def _step_to(v: int, goal: int, exit_action: Action, at: bool, final: bool, every: bool) -> int:
