@@ -8,7 +8,7 @@ from taskhier.domains.soccer.gamecontroller import GameState, GameStateReceiver,
 from taskhier.domains.soccer.gamecontroller.controller import MatchRules
 from taskhier.domains.soccer.nao.gait import Walk
 from taskhier.domains.soccer.sim.interface import TICK, JointCommand
-from taskhier.domains.soccer.sim.world import World
+from taskhier.domains.soccer.sim.world import JERSEYS, World
 
 RULES = MatchRules(half_seconds=60.0, ready_seconds=1.0, set_seconds=0.5)
 
@@ -230,3 +230,18 @@ def test_walking_into_an_opponents_back_is_pushing() -> None:
     assert pusher.penalised and not victim.penalised
     assert world.gc.penalty_of(pusher.team_number, 2) is Penalty.PUSHING
     assert any("A2 penalised" in what for _, what in world.log)
+
+
+def test_robots_are_seen_by_their_jersey_and_no_robot_sees_itself() -> None:
+    world = playing_world()
+    watcher, ahead, behind = world.robots["A1"], world.robots["B2"], world.robots["A3"]
+    for robot, x in ((watcher, 0.0), (ahead, 1.2), (behind, -1.2)):
+        robot.body.place(x, 0.0, 0.0)
+        robot.pose = (x, 0.0, 0.0)
+    jerseys = {"blue", "red"}
+    seen: list[str] = []
+    for _ in range(30):
+        frame = world.step({})["A1"]
+        seen += [s.ident for s in frame.sightings if s.kind == "robot"]
+    ahead_jersey = JERSEYS[world.gc.colours_of(ahead.team_number).team % 2]
+    assert seen and set(seen) == {ahead_jersey} <= jerseys
