@@ -5,6 +5,7 @@ import pytest
 from taskhier import Engine, ExecutionError, Exit, Invoke, Module
 from taskhier.domains.corridor import corridor_problem, optimal_return
 from taskhier.domains.fourroom.learning import fourroom_problem, hierarchy_mean_return
+from taskhier.domains.twoagent import exact_value, twoagent_problem
 from taskhier.learning import (
     Boltzmann,
     EpsilonGreedy,
@@ -150,3 +151,17 @@ def test_continue_is_learned_as_itself_and_reaches_its_own_exact_best() -> None:
     assert curves["continue"] != curves["any"], "CONTINUE is not ANY"
     assert all(value <= best + 1e-9 for _, value in curves["continue"])
     assert curves["continue"][-1][1] >= best - 0.1, curves["continue"]
+
+
+def test_a_concurrent_action_over_abstract_children_learns_the_exact_joint_values() -> None:
+    """Each agent of the ⊗ acts through a learned walk of its own, which learns from its
+    agent's reward channel: the ⊗ value is still the exact joint optimum."""
+    problem = twoagent_problem(4, 3, abstract=True)
+    learner = HierarchicalLearner(problem, method="maxq", alpha=0.5, seed=0)
+    train(learner, 800)
+    concurrent = learner.root.actions[0]
+    for a, b in problem.starts:
+        joint = learner.action_value(learner.root, Context(), concurrent, {"a": a, "b": b}, True)
+        assert joint == pytest.approx(exact_value(4, 3, a, b), abs=1e-6), (a, b)
+    assert evaluate(problem).mean == pytest.approx(problem.optimum)
+    assert {"C[WalkA]", "C[WalkB]", "V[WalkA]"} <= set(learner.stored_values())

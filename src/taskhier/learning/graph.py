@@ -273,11 +273,6 @@ def _action_ref(
         parts = []
         for invoke in action.invokes():
             child = nodes[hierarchy.resolve(invoke).name]
-            if any(not isinstance(a, Primitive | Null) for a in child.module.actions):
-                raise HierarchyError(
-                    f"module {node.name!r}: learning runs the children of {action.name} in "
-                    f"lockstep, so {child.name!r} may only take primitive or null actions"
-                )
             parts.append((child, Context.of(invoke)))
         return ActionRef(
             index, action, action.name, parts=tuple(parts), scheme=action.scheme, leaves=leaves

@@ -447,11 +447,15 @@ class HierarchicalLearner(EngineLearner):
         slot.exit_taken = False
         slot.interrupted = False
         if ref.call is not None:
-            self.open_slot(slot.kids[ref.pos][0], ref.call, False)
+            child = slot.kids[ref.pos][0]
+            self.open_slot(child, ref.call, False)
+            child.channel = slot.channel
         elif ref.parts:
+            channels = self.problem.reward_channels
             for kid, call in zip(slot.kids[ref.pos], ref.part_calls, strict=True):
                 if id(kid) not in going:
                     self.open_slot(kid, call, True)
+                    kid.channel = channels.get(kid.node.name, slot.channel)
             slot.acc_total = 0.0
             slot.acc_steps = 0
             self.owners.append(slot)

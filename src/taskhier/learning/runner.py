@@ -53,12 +53,14 @@ class Slot:
     """One instance of a node in a learner's engine, and what its open invocation has done:
     the action it started (`pending`) in `pending_state` at `tick`, the states it has been
     in since (`seq`), its reward when primitive, its invocation's return and duration, and
-    the children of its last CONTINUE ⊗ that are still running (`continuing`)."""
+    the children of its last CONTINUE ⊗ that are still running (`continuing`), and the
+    reward channel it learns from (`channel`: its own, or the ⊗ child's it serves)."""
 
     __slots__ = (
         "acc_steps",
         "acc_total",
         "call",
+        "channel",
         "continuing",
         "duration",
         "exit_taken",
@@ -97,6 +99,7 @@ class Slot:
         self.acc_total = 0.0
         self.acc_steps = 0
         self.continuing: tuple[Slot, ...] = ()
+        self.channel: str | None = None
 
 
 class EngineLearner(ABC):
@@ -223,8 +226,8 @@ class EngineLearner(ABC):
             self.info = info
             channels = problem.reward_channels
             for slot in self.acting:
-                if slot.lockstep and slot.node.name in channels:
-                    slot.reward = float(info["rewards"][channels[slot.node.name]])
+                if slot.channel is not None and channels:
+                    slot.reward = float(info["rewards"][slot.channel])
                 else:
                     slot.reward = reward
             self.acting.clear()

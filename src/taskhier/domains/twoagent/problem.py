@@ -12,7 +12,7 @@ from typing import Any
 import gymnasium as gym
 import numpy as np
 
-from taskhier.core.actions import NULL, Concurrent, Primitive
+from taskhier.core.actions import NULL, Concurrent, Invoke, Primitive
 from taskhier.core.exits import Exit
 from taskhier.core.hierarchy import Hierarchy
 from taskhier.core.module import Module
@@ -60,10 +60,30 @@ def _agent(name: str, effector: str, length: int) -> Module:
     )
 
 
-def twoagent_problem(length_a: int = 5, length_b: int = 4) -> Problem:
-    """Root (hand-coded: one ⊗ under ALL) over two learned agents with their own rewards."""
-    agent_a = _agent("A", "a", length_a)
-    agent_b = _agent("B", "b", length_b)
+def _abstract_agent(name: str, effector: str, length: int) -> Module:
+    """An agent that does not move itself: it invokes a walk to the middle of its corridor or
+    to its end, and the walk (learned too) moves."""
+    moves = (Primitive(effector, 0, name="left"), Primitive(effector, 2, name="right"), NULL)
+    walk = Module(f"Walk{name}", inputs=(effector,), actions=moves, policy=LearnedPolicy())
+    middle = length // 2
+    to_middle = Invoke(walk, Exit(lambda cell: cell >= middle), target="middle")
+    to_end = Invoke(walk, Exit(lambda cell: cell == length - 1), target="end")
+    return Module(
+        name,
+        inputs=(effector,),
+        actions=(to_middle, to_end),
+        policy=LearnedPolicy(),
+        exits=(Exit(length - 1),),
+    )
+
+
+def twoagent_problem(length_a: int = 5, length_b: int = 4, abstract: bool = False) -> Problem:
+    """Root (hand-coded: one ⊗ under ALL) over two learned agents with their own rewards;
+    with `abstract`, each agent acts through a learned walk of its own (a ⊗ over abstract
+    children), which learns from its agent's reward."""
+    make = _abstract_agent if abstract else _agent
+    agent_a = make("A", "a", length_a)
+    agent_b = make("B", "b", length_b)
     root = Module("Root", inputs=("a", "b"), actions=(Concurrent(agent_a, agent_b),))
     starts = [(a, b) for a in range(length_a - 1) for b in range(length_b - 1)]
     values = joint_values(length_a, length_b)
