@@ -1,13 +1,16 @@
 """Figure 3 of the learning issue: the four-room house learned with concurrent X ⊗ Y actions.
 
-Contenders, each over seeds: MAXQ-Q on House → X ⊗ Y under the ALL and ANY schemes (CONTINUE
-learns as ANY: the learner ends the ⊗ at the first exit), MAXQ-Q on a House without
+Contenders, each over seeds, on the default learning-rate schedule: MAXQ-Q on House → X ⊗ Y
+under the ALL, ANY and CONTINUE schemes (CONTINUE as itself: when a child exits the House
+decides again among the ⊗ actions that keep the other running), MAXQ-Q on a House without
 concurrency (X or Y one at a time), and flat Q over the nine joint moves. Reported: primitive
-steps to come within 0.5 of the exact optimum (joint moves, by value iteration) and of each
-structure's own best (exact values within the hierarchy), final greedy return, stored values,
-and per scheme a table of learned House values against exact hierarchical values.
+steps to come within 0.5 of the exact optimum (joint moves, by value iteration) and to come
+within 0.5 of, and stay within 0.1 of, each structure's own best (exact DP within the
+hierarchy), final greedy return, stored values, and per scheme a table of learned House
+values against exact hierarchical values.
 
 Usage: python benchmarks/fourroom_learning.py [--seeds 10] [--steps 40000] [--json]
+           [--contenders concurrent-all,...] [--workers 1]
 """
 
 from __future__ import annotations
@@ -20,17 +23,19 @@ from typing import Any
 from taskhier.domains.fourroom.learning import (
     CELLS,
     fourroom_problem,
+    hierarchy_mean_return,
     hierarchy_values,
     optimal_mean_return,
 )
 from taskhier.learning import HierarchicalLearner
-from taskhier.learning.experiment import RunConfig, RunResult, Summary, train
+from taskhier.learning.experiment import RunConfig, RunResult, Summary, build_learner, train
 from taskhier.learning.graph import Context
 from taskhier.parallel import run_seeds
 
 CONTENDERS = {
     "concurrent-all": ("concurrent", "all", "maxq"),
     "concurrent-any": ("concurrent", "any", "maxq"),
+    "concurrent-continue": ("concurrent", "continue", "maxq"),
     "sequential": ("sequential", "all", "maxq"),
     "flat-joint": ("concurrent", "all", "flat"),
 }
@@ -39,14 +44,9 @@ CONTENDERS = {
 def one_run(job: tuple[str, int, int, int]) -> dict[str, Any]:
     label, seed, steps, every = job
     structure, scheme, method = CONTENDERS[label]
+    variant = "sequential" if structure == "sequential" else f"{structure}-{scheme}"
     config = RunConfig(
-        "fourroom",
-        f"{structure}-{scheme}",
-        method,
-        steps=steps,
-        eval_every=every,
-        alpha=0.5,
-        execution="strict",
+        "fourroom", variant, method, steps=steps, eval_every=every, execution="strict"
     )
     problem = fourroom_problem(structure, scheme)
     result = train(config, problem, seed)
@@ -69,7 +69,8 @@ def one_run(job: tuple[str, int, int, int]) -> dict[str, Any]:
 
 def _learned(config: RunConfig, problem: Any, seed: int) -> HierarchicalLearner:
     """Re-run the same seed to read the learner's values (train() keeps none)."""
-    learner = HierarchicalLearner(problem, method="maxq", alpha=config.alpha, seed=seed)
+    learner = build_learner(config, problem, seed)
+    assert isinstance(learner, HierarchicalLearner)
     while learner.steps < config.steps:
         learner.run_episode()
     return learner
@@ -80,22 +81,22 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--seeds", type=int, default=10)
     parser.add_argument("--steps", type=int, default=40_000)
     parser.add_argument("--eval-every", type=int, default=2_000)
-    parser.add_argument("--workers", type=int, default=2)
+    parser.add_argument("--workers", type=int, default=1)
+    parser.add_argument("--contenders", default=",".join(CONTENDERS), help="comma-separated")
     parser.add_argument(
         "--ray", metavar="ADDRESS", help="local, auto, HOST:PORT or ray://HOST:PORT"
     )
     parser.add_argument("--json", action="store_true")
     args = parser.parse_args(argv)
     optimum = optimal_mean_return()
-    own = {
-        "concurrent-all": statistics.fmean(hierarchy_values("all").values()),
-        "concurrent-any": statistics.fmean(hierarchy_values("any").values()),
-        "flat-joint": optimum,
-    }
+    chosen = args.contenders.split(",")
+    unknown = [c for c in chosen if c not in CONTENDERS]
+    if unknown:
+        parser.error(f"--contenders: unknown {', '.join(unknown)} (known: {', '.join(CONTENDERS)})")
+    own = {label: hierarchy_mean_return(label) for label in CONTENDERS if label != "flat-joint"}
+    own["flat-joint"] = optimum
     jobs = [
-        (label, seed, args.steps, args.eval_every)
-        for label in CONTENDERS
-        for seed in range(args.seeds)
+        (label, seed, args.steps, args.eval_every) for label in chosen for seed in range(args.seeds)
     ]
     done = run_seeds(
         one_run, jobs, workers=args.workers, ray=args.ray, progress=None if args.json else "runs"
@@ -107,7 +108,7 @@ def main(argv: list[str] | None = None) -> int:
         "contenders": {},
         "value_tables": {},
     }
-    for label in CONTENDERS:
+    for label in chosen:
         runs = [
             RunResult(
                 seed=d["seed"],
@@ -121,7 +122,8 @@ def main(argv: list[str] | None = None) -> int:
             if d["label"] == label
         ]
         structure, scheme, method = CONTENDERS[label]
-        config = RunConfig("fourroom", f"{structure}-{scheme}", method, steps=args.steps)
+        variant = "sequential" if structure == "sequential" else f"{structure}-{scheme}"
+        config = RunConfig("fourroom", variant, method, steps=args.steps)
         summary = Summary(config, runs, optimum).to_json()
         best = own.get(label)
         if best is not None:
@@ -133,8 +135,17 @@ def main(argv: list[str] | None = None) -> int:
                 else None
             )
             summary["seeds_within_0.5_of_own"] = sum(s is not None for s in reached)
+            stays = [r.stays_within(best, 0.1) for r in runs]
+            summary["steps_to_stay_within_0.1_of_own"] = (
+                statistics.median([s for s in stays if s is not None])
+                if any(s is not None for s in stays)
+                else None
+            )
+            summary["seeds_staying_within_0.1_of_own"] = sum(s is not None for s in stays)
         report["contenders"][label] = summary
-    for scheme in ("all", "any"):
+    for scheme in ("all", "any", "continue"):
+        if f"concurrent-{scheme}" not in chosen:
+            continue
         exact = hierarchy_values(scheme)
         learned = [d["values"] for d in done if d["label"] == f"concurrent-{scheme}"]
         errors = [abs(v[f"{x},{y}"] - exact[x, y]) for v in learned for (x, y) in CELLS]
@@ -157,15 +168,16 @@ def main(argv: list[str] | None = None) -> int:
         f"{args.steps} steps"
     )
     print(
-        f"{'contender':16} {'final':>8} {'own best':>9} {'to 0.5 opt':>11} {'to 0.5 own':>11} "
-        f"{'values':>7}"
+        f"{'contender':20} {'final':>8} {'own best':>9} {'to 0.5 opt':>11} {'to 0.5 own':>11} "
+        f"{'stays 0.1 own':>14} {'values':>7}"
     )
     for label, s in report["contenders"].items():
         own_best = s.get("own_optimum")
         print(
-            f"{label:16} {s['final_return']:8.2f} {_f(own_best):>9} "
+            f"{label:20} {s['final_return']:8.2f} {_f(own_best):>9} "
             f"{_f(s['steps_to_within_0.5']):>11} {_f(s.get('steps_to_within_0.5_of_own')):>11} "
-            f"{s['stored_values']:7.0f}"
+            f"{_f(s.get('steps_to_stay_within_0.1_of_own')):>9} "
+            f"({s.get('seeds_staying_within_0.1_of_own')}) {s['stored_values']:7.0f}"
         )
     for scheme, table in report["value_tables"].items():
         print(f"scheme {scheme}: mean |learned V(House) − exact| = {table['mean_abs_error']:.3f}")
