@@ -32,7 +32,8 @@ behaviours read the same plain dict (not a py_trees Blackboard), so only tree ov
 compared.
 
 Timing: every contender is warmed up, then batches of N ticks (N sized to a target batch
-duration) are timed with `time.perf_counter_ns`, interleaving contenders batch by batch; the
+duration) are timed with `time.perf_counter_ns` (`--cpu-time`: the thread's CPU time, for
+a loaded machine), interleaving contenders batch by batch; the
 median over batches is reported. The garbage collector stays enabled (as in a control loop) and
 is run between batches. Before timing, the contenders must agree on the command at every tick
 of the feed. Last, shape (d) runs for 1 to 600 robots, one engine per robot as rUNSWift
@@ -40,7 +41,8 @@ runs them, to show whether the cost per unit of work grows with the number of ro
 last run builds as many engines as the largest but ticks only ten of them per step, which
 tells the engines that exist apart from the memory one step touches.
 
-Usage: python benchmarks/tick_overhead.py [--quick] [--json] [--shapes abcde] [--robots 1,10]
+Usage: python benchmarks/tick_overhead.py [--quick] [--json] [--cpu-time] [--shapes abcde]
+       [--robots 1,10]
 """
 
 from __future__ import annotations
@@ -1130,11 +1132,17 @@ def check_fourroom_cells() -> int:
 
 
 # --------------------------------------------------------------------------- timing
+#: The clock batches are timed with: wall time, or with --cpu-time this thread's CPU time
+#: (on a shared machine the wall clock also counts the time the neighbours hold the core).
+CLOCK = {"wall": time.perf_counter_ns, "cpu": time.thread_time_ns}
+clock_ns = CLOCK["wall"]
+
+
 def run_batch(tick: Tick, feed: list[Sensors]) -> int:
-    start = time.perf_counter_ns()
+    start = clock_ns()
     for sensors in feed:
         tick(sensors)
-    return time.perf_counter_ns() - start
+    return clock_ns() - start
 
 
 def batch_feed(feed: list[Sensors], n: int) -> list[Sensors]:
@@ -1422,6 +1430,11 @@ def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.split("\n", 1)[0])
     parser.add_argument("--json", action="store_true", help="print one JSON object")
     parser.add_argument("--quick", action="store_true", help="fast smoke run (fewer repeats)")
+    parser.add_argument(
+        "--cpu-time",
+        action="store_true",
+        help="time batches by this thread's CPU time, not the wall clock (a loaded machine)",
+    )
     parser.add_argument("--repeats", type=int, help="batches per contender (default 25; quick 5)")
     parser.add_argument("--shapes", default="abcde", help="which shapes to time (default abcde)")
     parser.add_argument(
@@ -1431,6 +1444,8 @@ def main(argv: list[str] | None = None) -> int:
     )
     args = parser.parse_args(argv)
 
+    global clock_ns
+    clock_ns = CLOCK["cpu" if args.cpu_time else "wall"]
     repeats = args.repeats or (5 if args.quick else 25)
     batch_s = 0.01 if args.quick else 0.1
     warm_s = 0.02 if args.quick else 0.2
@@ -1458,6 +1473,7 @@ def main(argv: list[str] | None = None) -> int:
             "batch_ms": batch_s * 1000,
             "warmup_ms": warm_s * 1000,
             "gc": "enabled, collected between batches",
+            "clock": "thread CPU time" if args.cpu_time else "wall (perf_counter)",
             "py_trees_tick": "root.tick_once() (no BehaviourTree wrapper)",
             "engine_mode": "polling",
         },
