@@ -41,7 +41,8 @@ class Engine:
     for `record()`. The clock is read once per tick; the default StepClock is deterministic.
     With `compiled=True` (the default) every instance runs a function generated for it when
     the engine is built; `compiled=False` interprets the same rules step by step, for
-    debugging (the same commands, traces, states and errors, only slower).
+    debugging (the same commands, traces, states and errors, only slower). A monitor can
+    `add_listener` to be called after every tick and `set_tracing` while the engine runs.
     """
 
     #: What `compiled=None` means; tests switch it to run every rule on both paths.
