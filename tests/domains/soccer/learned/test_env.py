@@ -43,12 +43,13 @@ def test_an_episode_is_decisions_near_the_ball_until_the_kick_or_the_timeout(
         env.step(0)
 
 
-def test_a_kick_far_from_the_ball_ends_the_episode_and_misses(env: KickEnv) -> None:
+def test_a_kick_far_from_the_ball_misses_and_the_episode_goes_on(env: KickEnv) -> None:
     env.reset(seed=3)
     _, reward, terminated, truncated, info = env.step(ACTIONS.index("kick(L)"))
-    assert terminated and not truncated
-    assert info["outcome"]["success"] is False
-    assert reward < 0
+    if not truncated:
+        assert not terminated  # no success: the Striker approaches again
+        assert info["kicks"] == 1
+        assert reward < 0  # the kick's seconds, and the ball hardly moved
     obs, _ = env.reset()  # the next ball, in the same world
     assert env.observation_space.contains(obs)
 

@@ -11,12 +11,15 @@ observation is what the Striker reads from the robot's own perception (its ball 
 localiser and attack direction), never the simulator's truth: the ball relative to the
 feet's middle, the goal's bearing, the ball's distance, and whether the robot is localised.
 
-The episode ends (terminated) when the kick has played: the reward is then the metres the
-kick moves the ball towards the opponent goal's centre (where it will stop, from the
-simulator's truth, which only the environment reads), plus :data:`SUCCESS_BONUS` when that
-is at least :data:`SUCCESS_PROGRESS`. Every simulated second costs :data:`TIME_COST`. It is
-truncated after :data:`EPISODE_SECONDS`, or when the game stops (the ball out, a goal from
-a dribble, the robot penalised).
+When a kick has played, the reward is the metres it moves the ball towards the opponent
+goal's centre (where the ball will stop, from the simulator's truth, which only the
+environment reads), plus :data:`SUCCESS_BONUS` when that is at least
+:data:`SUCCESS_PROGRESS`: a success, which ends the episode (terminated). After a kick that
+is no success the episode goes on, as a match would: the Striker approaches again. Every
+simulated second costs :data:`TIME_COST`. The episode is truncated after
+:data:`EPISODE_SECONDS`, or when the game stops (the ball out, a goal from a dribble, the
+robot penalised). (Ending the episode at any kick made a miss cheaper than a long approach:
+the first learner learned to kick at once and give up.)
 
 The robot's engine calls the Striker's policy inside its tick; the simulation therefore runs
 in a thread of its own that hands each decision to :meth:`step` and waits for the action,
@@ -134,6 +137,7 @@ class KickEnv(gym.Env[np.ndarray, np.int64]):
         self._frames: dict[str, SensorFrame] = {}
         self._pending: tuple[Any, ...] | None = None
         self._kick_from: tuple[float, float] | None = None
+        self._kicks_made = 0
         self._reward = 0.0
         self._ticks = 0
         self._decided = False
@@ -249,6 +253,8 @@ class KickEnv(gym.Env[np.ndarray, np.int64]):
             self._pending = None
             started = world.time
             self._kick_from = None
+            self._kicks_made = 0
+            last: KickOutcome | None = None
             outs, goals = world.stats.outs, len(world.stats.goals)
             attack = -world.own_goal_sign("A")
             while True:
@@ -264,11 +270,15 @@ class KickEnv(gym.Env[np.ndarray, np.int64]):
                         world, self._kick_from, attack, world.time - started, outs, goals
                     )
                     self._reward += outcome.progress + SUCCESS_BONUS * outcome.success
-                    return self._end(True, outcome)
+                    self._kick_from = None
+                    last = outcome
+                    self._kicks_made += 1
+                    if outcome.success:
+                        return self._end(True, outcome)
                 stopped = not self._playing() or world.stats.outs > outs
                 if stopped or world.time - started >= EPISODE_SECONDS:
                     if self._decided:
-                        return self._end(False, None)
+                        return self._end(False, last)
                     break
         raise RuntimeError(
             f"no Striker decision with the ball near in {MAX_RESTARTS} placements in a row"
@@ -294,8 +304,8 @@ class KickEnv(gym.Env[np.ndarray, np.int64]):
 
     def _ask(self, view: KickView) -> str:
         """The Striker's chooser: hand the decision to the environment and wait. A decision
-        after the kick (the Striker ended and began again in the kick's last tick) belongs to
-        no episode, nor one while a reset or close is pending: those approach."""
+        in the tick a kick ends (the Striker ended and began again; the environment sees the
+        kick's end after the tick) and one while a reset or close is pending approach."""
         if self._pending is not None or self._kick_from is not None:
             return ACTIONS[0]
         self._to_env.put(("decide", observation(view), self._reward, self._ticks, self._info(view)))
@@ -314,6 +324,7 @@ class KickEnv(gym.Env[np.ndarray, np.int64]):
         return {
             "ticks": self._ticks,
             "seconds": self._ticks * TICK,
+            "kicks": self._kicks_made,
             "time": world.time,
             "phase": view.phase,
             "leg": view.leg,

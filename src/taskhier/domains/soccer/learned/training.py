@@ -120,8 +120,9 @@ class KickLearner:
         self.decisions += decisions
         outcome = after["outcome"]
         record = {
-            "kicked": outcome is not None,
-            "success": bool(outcome and outcome["success"]),
+            "kicked": after["kicks"] > 0,
+            "kicks": after["kicks"],
+            "success": bool(terminated),
             "progress": outcome["progress"] if outcome else 0.0,
             "seconds": round(after["time"] - start, 2),
             "decisions": decisions,
