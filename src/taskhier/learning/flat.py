@@ -98,12 +98,18 @@ class FlatQLearner:
         taken there, the state stayed the same at a cost), as the hierarchical learners do."""
         before = self._before
         key = (before, index)
-        now = stays_a_loop(self.loops.get(key), state == before and self._reward < 0)
-        self.loops[key] = now
+        loops = self.loops
+        was = loops.get(key)
+        if was is False:
+            return
+        now = stays_a_loop(was, state == before and self._reward < 0)
+        if now == was:
+            return
+        loops[key] = now
         if now:
             self.looping.add(before)
         elif before in self.looping and not any(
-            self.loops.get((before, i)) for i in range(len(self.actions))
+            loops.get((before, i)) for i in range(len(self.actions))
         ):
             self.looping.discard(before)
 

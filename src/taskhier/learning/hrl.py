@@ -550,7 +550,7 @@ class HierarchicalLearner(EngineLearner):
         if after is _MISSING:
             after = self._state(node)
         if node.learned and not slot.lockstep and not ended:
-            self._note_loop(slot, reward)
+            self._note_loop(slot, reward, after)
         self._learn(slot, ref, reward, steps, ended, after)
         if node.simple:
             key, leaf = self._keys(slot.call, ref, slot.pending_state)
@@ -559,7 +559,7 @@ class HierarchicalLearner(EngineLearner):
         slot.duration += steps
         slot.pending = None
 
-    def _note_loop(self, slot: Slot, reward: float) -> None:
+    def _note_loop(self, slot: Slot, reward: float, after: Any) -> None:
         """Keep whether the action just settled (a primitive, a child's invocation or a ⊗)
         is a known self-loop in its state: each time it was taken there, the sensors were
         the same when it ended, at a cost, and the module went on. Such an
@@ -569,7 +569,10 @@ class HierarchicalLearner(EngineLearner):
         assert slot.call is not None and slot.pending is not None
         key = (slot.node.name, self._keys(slot.call, slot.pending, slot.pending_state)[0])
         was = self.loops.get(key)
-        now = stays_a_loop(was, self.sensors == slot.pending_sensors and reward < 0)
+        if was is False:
+            return
+        stayed = after == slot.pending_state and self.sensors == slot.pending_sensors
+        now = stays_a_loop(was, stayed and reward < 0)
         if now != was:
             self.loops[key] = now
             if now or was:

@@ -46,4 +46,5 @@ class Rate:
             return 1.0
         if self.kind == "constant":
             return self.alpha
-        return max(self.minimum, self.alpha * self.visits / (self.visits + n - 1))
+        rate = self.alpha * self.visits / (self.visits + n - 1)
+        return rate if rate > self.minimum else self.minimum

@@ -54,13 +54,14 @@ class ValueTable:
     def update(self, key: Hashable, target: float) -> bool:
         """Move the entry towards `target` at its visit's rate; return whether its value
         changed (a learner keeps values computed from entries that did not)."""
-        n = self.visits.get(key, 0) + 1
-        self.visits[key] = n
+        visits = self.visits
+        n = visits[key] = visits.get(key, 0) + 1
+        values = self.values
         if n == 1:
-            self.values[key] = target
+            values[key] = target
             return True
-        old = self.values[key]
-        new = self.values[key] = old + self.rate(n) * (target - old)
+        old = values[key]
+        new = values[key] = old + self.rate(n) * (target - old)
         return new != old
 
     def __len__(self) -> int:
