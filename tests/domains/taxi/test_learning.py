@@ -76,3 +76,11 @@ def test_the_optimal_policy_earns_the_optimum_within_the_time_limit() -> None:
     )
     with pytest.raises(ValueError, match="a taxi policy gives 500 actions, got 3"):
         policy_return("dry", [0, 1, 2])
+
+
+def test_dietterichs_fickle_taxi_is_rainy_fickle_with_his_rewards() -> None:
+    fickle = variant("dietterich-fickle")
+    assert fickle.is_rainy and fickle.fickle_passenger and fickle.dietterich_rules
+    assert optimal_mean_return("dietterich-fickle") == pytest.approx(
+        optimal_mean_return("rainy-fickle") - 1.0
+    ), "the optimal policy never puts down illegally, and each delivery nets one less"

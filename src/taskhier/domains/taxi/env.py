@@ -131,6 +131,13 @@ VARIANTS: dict[str, TaxiVariant] = {
             dietterich_rules=True,
             description="dry moves with Dietterich's rewards (+20 −1 on delivery, −10 illegal)",
         ),
+        TaxiVariant(
+            "dietterich-fickle",
+            is_rainy=True,
+            fickle_passenger=True,
+            dietterich_rules=True,
+            description="Dietterich's fickle taxi: rain, the fickle passenger and his rewards",
+        ),
     )
 }
 
