@@ -20,8 +20,9 @@ draws / losses, kicks and successes per match, the success rate of kicks (pooled
 difference (policy − hand-coded) per seed, bootstrapped.
 
 Usage: python benchmarks/runswift_learned_module.py --checkpoint K.json [--tree T.txt]
-       [--policies hand-coded table tree] [--seeds 20] [--half-seconds 120] [--halves 2]
-       [--workers 1] [--json]
+       [--policies hand-coded table tree] [--seeds 20] [--first-seed 0] [--half-seconds 60]
+       [--halves 2] [--workers 1] [--json]
+       python benchmarks/runswift_learned_module.py --half-seconds 60 --merge A.json B.json
 """
 
 from __future__ import annotations
@@ -129,6 +130,27 @@ def paired(
     return mean_ci(ours[s] - theirs[s] for s in sorted(ours) if s in theirs)
 
 
+def merged(files: Sequence[Path], header: dict[str, Any]) -> tuple[list[Any], list[str]]:
+    """The runs of earlier reports (each (seed, policy) once), and their policies; the
+    reports must share the match rules."""
+    runs: dict[tuple[int, str], Any] = {}
+    commands = []
+    for path in files:
+        report = json.loads(path.read_text())
+        if report["header"]["rules"] != header["rules"]:
+            raise SystemExit(f"--merge {path}: other match rules than {files[0]}")
+        commands.append(report["header"]["command"])
+        for run in report["runs"]:
+            runs.setdefault((run["seed"], run["policy"]), run)
+        header["checkpoint"] = header["checkpoint"] or report["header"].get("checkpoint")
+        header["tree"] = header["tree"] or report["header"].get("tree")
+    played = {policy for _, policy in runs}
+    policies = [p for p in POLICIES if p in played]
+    header.update(merged=[str(f) for f in files], commands=commands, policies=policies)
+    header["seeds"] = len({seed for seed, _ in runs})
+    return [runs[key] for key in sorted(runs)], policies
+
+
 def print_report(report: Mapping[str, Any]) -> None:
     print_header("The learned Striker kick decision against the hand-coded one", report["header"])
     for policy, s in report["summary"].items():
@@ -167,11 +189,15 @@ def main(argv: list[str] | None = None) -> int:
         help="any of hand-coded, table, tree (default: hand-coded and those given a file)",
     )
     parser.add_argument(
-        "--runs-from",
+        "--first-seed", type=int, default=0, help="play seeds FIRST .. FIRST+SEEDS-1"
+    )
+    parser.add_argument(
+        "--merge",
         type=Path,
+        nargs="+",
         metavar="REPORT.json",
-        help="take the matches of the policies not played now from an earlier --json report "
-        "of the same rules and seeds (e.g. the hand-coded team, played while learning)",
+        help="play nothing: report the matches of earlier --json reports of the same rules "
+        "together (e.g. the hand-coded team, and the learned one in two halves of the seeds)",
     )
     args = parser.parse_args(argv)
     policies = args.policies or [
@@ -186,19 +212,16 @@ def main(argv: list[str] | None = None) -> int:
     header["policies"] = policies
     header["checkpoint"] = args.checkpoint
     header["tree"] = tree
+    header["first_seed"] = args.first_seed
     rules = match_rules(args)
-    jobs = [(seed, p, rules, args.checkpoint, tree) for seed in range(args.seeds) for p in policies]
-    runs = run_jobs(play_one, jobs, args.workers, quiet=args.json, label="matches", ray=args.ray)
-    if args.runs_from is not None:
-        earlier = json.loads(args.runs_from.read_text())
-        same = earlier["header"]["rules"] == header["rules"]
-        if not same or earlier["header"]["seeds"] != args.seeds:
-            raise SystemExit(f"--runs-from {args.runs_from}: other rules or seeds than this run")
-        runs += [r for r in earlier["runs"] if r["policy"] not in policies]
-        played = {*earlier["header"]["policies"], *policies}
-        policies = [p for p in POLICIES if p in played]
-        header["runs_from"] = {"file": str(args.runs_from), "command": earlier["header"]["command"]}
-        header["policies"] = policies
+    seeds = range(args.first_seed, args.first_seed + args.seeds)
+    jobs = [(seed, p, rules, args.checkpoint, tree) for seed in seeds for p in policies]
+    if args.merge:
+        runs, policies = merged(args.merge, header)
+    else:
+        runs = run_jobs(
+            play_one, jobs, args.workers, quiet=args.json, label="matches", ray=args.ray
+        )
     by: dict[str, list[dict[str, Any]]] = {
         p: [r for r in runs if r["policy"] == p] for p in policies
     }
