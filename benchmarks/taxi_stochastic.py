@@ -23,6 +23,7 @@ import numpy as np
 
 from taskhier.domains.taxi import taxi_problem
 from taskhier.domains.taxi.model import optimal_mean_return, optimal_policy, taxi_mdp
+from taskhier.domains.taxi.strict import strict_optimum
 from taskhier.learning import RunConfig, evaluate, policy_evaluation, train
 from taskhier.learning.experiment import RunResult
 from taskhier.parallel import run_seeds
@@ -75,6 +76,7 @@ def main(argv: list[str] | None = None) -> int:
         "episodes_per_evaluation": runs[0]["hierarchical"]["episodes"],
         "optimum_with_phase_upper_bound": upper,
         "rainy_optimal_policy_lower_bound": lower,
+        "strict_hierarchy_optimum": strict_optimum(VARIANT),
         "runs": runs,
     }
     for mode in ("hierarchical", "polling"):
@@ -106,6 +108,7 @@ def main(argv: list[str] | None = None) -> int:
     )
     print(f"  exact optimum (knows the fickle phase, upper bound): {upper:.3f}")
     print(f"  rainy-optimal observation policy (lower bound):      {lower:.3f}")
+    print(f"  best strict execution of the hierarchy (exact DP):   {strict_optimum(VARIANT):.3f}")
     for mode in ("hierarchical", "polling"):
         ci = report[mode]["ci95"]
         print(f"  learned values, {mode:12}: {report[mode]['mean']:.3f} ± {ci or 0:.3f}")
