@@ -4,14 +4,15 @@
 tick what kind of module, mode, policy and action they have. What is known when the engine
 is built is decided here once instead, and the code that remains is generated as source
 text, so each instance's tick is one Python function without loops over inputs, without
-branches for other modes or for tracing, with the policy call and the sensing inlined and
-its children's generated functions called directly. The cases a tick rarely meets (an
-action ending, re-deciding in the same tick, interruptions) stay in the shared methods
-(`Instance.settle`, `_switch`, `_finish`, `start`, `interrupt`).
+branches for other modes or for tracing, with the policy call and the sensing inlined, and
+with the bodies of the children it runs inlined too where they are known (`Builder`). The
+cases a tick rarely meets (an action ending, re-deciding in the same tick, interruptions)
+stay in the shared methods (`Instance.settle`, `_switch`, `_finish`, `start`, `interrupt`).
 
-Each generated function keeps, in its globals, the instance it runs for (`inst`) and a map
-from its line numbers to the stage of the user's function called there (`__stages__`), so
-that `failures.locate` can name the instance and the stage of a failure.
+Each generated function is a closure over the objects it runs for (``inst`` and, for
+inlined code, ``i0_inst`` …), and its factory's globals map its line numbers to the
+instance and the stage of the user's function called there (`__stages__`), so that
+`failures.locate` can name both for a failure.
 """
 
 from __future__ import annotations
@@ -192,8 +193,9 @@ class Builder:
     first; each function's source is kept so that its callers can inline it.
 
     Where the callee is known when the engine is built (a module's only action, a ⊗'s
-    children, each action a policy may choose), the callee's body is written into the
-    caller instead of a call, so a chain such as walk → legs → motors is one function.
+    children, each action a policy may choose, an input instance's sensing), the callee's
+    body is written into the caller instead of a call, so a chain such as walk → legs →
+    motors is one function.
     The callee keeps its own function for the callers that are not generated (`settle`,
     a ⊕, a goal's action).
     """
