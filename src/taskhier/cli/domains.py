@@ -6,7 +6,7 @@ from __future__ import annotations
 
 #: Each domain `taskhier learn` and `taskhier solve` know, with its variants (first: default).
 VARIANTS: dict[str, tuple[str, ...]] = {
-    "taxi": ("dry", "rainy", "fickle", "rainy-fickle", "dietterich"),
+    "taxi": ("dry", "rainy", "fickle", "rainy-fickle", "dietterich", "dietterich-fickle"),
     "fourroom": ("concurrent-all", "concurrent-any", "concurrent-continue", "sequential"),
     "twotaxi": ("dry", "dietterich"),
     "twoagent": ("default",),
