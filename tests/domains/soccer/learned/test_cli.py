@@ -54,6 +54,8 @@ def test_learn_takes_the_options_of_taskhier_learn(tmp_path: Path) -> None:
     }
     with pytest.raises(ValueError, match="--method maxq"):
         learn(argparse.Namespace(method="maxq", **options))
+    with pytest.raises(ValueError, match="--seeds"):
+        learn(argparse.Namespace(method="smdp", seeds=3, **options))
     assert learn(argparse.Namespace(method="smdp", **options)) == 0
     saved = json.loads((tmp_path / "k.json").read_text())
     assert saved["alpha"] == 0.05 and saved["epsilon"] == 0.005 and saved["ticks"] >= 300

@@ -51,6 +51,15 @@ def learn(args: argparse.Namespace) -> int:
     ``train``), with a progress bar unless ``--json``; print the summary."""
     from rich.progress import Progress
 
+    unsupported = {
+        "--seeds": getattr(args, "seeds", 1) != 1,
+        "--workers": getattr(args, "workers", None) not in (None, 1),
+        "--ray": getattr(args, "ray", None) is not None,
+        "--plot": getattr(args, "plot", None) is not None,
+    }
+    for option, given in unsupported.items():
+        if given:
+            raise ValueError(f"{option} does not apply to soccer-striker (one seed, one process)")
     method = getattr(args, "method", "smdp")
     if method != "smdp":
         raise ValueError(
