@@ -243,3 +243,16 @@ def test_ctrl_c_in_parallel_keeps_the_finished_seeds_and_resume_ends_as_serial(
 def test_a_bad_ray_address_is_refused_naming_it() -> None:
     refused("learn", "twoagent", "--ray", "head-node", says="Ray address 'head-node':")
     refused("learn", "twoagent", "--workers", "0", says="argument --workers: expected an integer")
+
+
+def test_the_soccer_striker_learns_by_smdp_q_through_taskhier_learn(tmp_path: Path) -> None:
+    checkpoint = tmp_path / "kick.json"
+    done = taskhier(
+        "learn", "soccer-striker", "--steps", "200", "--seed", "1", "--json",
+        "--checkpoint", str(checkpoint),
+    )  # fmt: skip
+    assert done.returncode == 0, done.stderr
+    result = json.loads(done.stdout)
+    assert result["episodes"] >= 1 and result["decisions"] > 0
+    assert checkpoint.exists(), "the learned values are kept"
+    refused("learn", "soccer-striker", "--method", "maxq", says="learns with SMDP-Q")

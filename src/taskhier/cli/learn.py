@@ -61,8 +61,9 @@ def add(commands: Any) -> None:
     learn.add_argument(
         "--method",
         choices=METHODS,
-        default="maxq",
-        help="maxq (value decomposition), smdp (Q per module) or flat (default: maxq)",
+        default=None,
+        help="maxq (value decomposition), smdp (Q per module) or flat (default: maxq; smdp "
+        "for soccer-striker, the only method it learns with)",
     )
     learn.add_argument(
         "--abstraction",
@@ -211,6 +212,12 @@ def _check(args: argparse.Namespace) -> None:
 
 def run(args: argparse.Namespace) -> int:
     """Train every seed (resuming a checkpoint if asked), then print the summary."""
+    if args.domain == "soccer-striker":  # simulator-backed: one seed, its own trainer
+        from taskhier.domains.soccer.learned.cli import learn as learn_soccer
+
+        args.method = args.method or "smdp"
+        return learn_soccer(args)
+    args.method = args.method or "maxq"
     _check(args)
     check_output(args.plot, "--plot", PICTURES)
     from taskhier.domains.learning_domains import DOMAINS

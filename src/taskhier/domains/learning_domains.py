@@ -53,8 +53,8 @@ def _fourroom_notes(variant: str) -> str:
 
 def _soccer_striker(variant: str, abstraction: bool) -> Problem:
     raise ValueError(
-        "soccer-striker is a simulator sub-task learned by its own SMDP-Q path: `taskhier "
-        "learn soccer-striker --method smdp` once cli/learn.py dispatches it, or `python -m "
+        "soccer-striker is a simulator sub-task with its own SMDP-Q trainer, not a tabular "
+        "Problem: `taskhier learn soccer-striker` or `python -m "
         "taskhier.domains.soccer.learned train` (docs/learning-soccer.md)"
     )
 
