@@ -46,3 +46,14 @@ def test_an_untried_entry_reads_below_every_learned_value_and_as_zero_for_a_targ
 def test_a_bad_schedule_is_refused_naming_the_fault(kwargs: dict[str, object], says: str) -> None:
     with pytest.raises(ValueError, match=says):
         Rate(**kwargs)  # type: ignore[arg-type]
+
+
+def test_a_tabled_schedule_gives_the_rates_it_computes_bit_for_bit() -> None:
+    for rate in (Rate(0.5), Rate(1.0, "visits", visits=10, minimum=0.01)):
+        table = rate.table()
+        assert table is rate.table(), "one table per schedule"
+        assert table == [rate(n) for n in range(len(table))]
+    entries = ValueTable("C", rate=Rate(1.0, "visits", visits=10))
+    for n in range(1, 5000):
+        entries.update("a", float(n % 7))
+    assert entries.visits["a"] == 4999, "visits past the table compute their rate"

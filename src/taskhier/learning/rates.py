@@ -48,3 +48,16 @@ class Rate:
             return self.alpha
         rate = self.alpha * self.visits / (self.visits + n - 1)
         return rate if rate > self.minimum else self.minimum
+
+    def table(self) -> list[float]:
+        """α_n for n below `TABLED`, indexed by n, computed once per schedule: tables read
+        the rate of an update from it instead of computing it each time."""
+        found = _TABLES.get(self)
+        if found is None:
+            found = _TABLES[self] = [self(n) for n in range(TABLED)]
+        return found
+
+
+#: How many visits' rates `Rate.table` holds (later visits compute theirs).
+TABLED = 4096
+_TABLES: dict[Rate, list[float]] = {}

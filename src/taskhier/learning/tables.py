@@ -6,7 +6,7 @@ from __future__ import annotations
 from collections.abc import Hashable, Iterator, Sequence
 from typing import Any
 
-from taskhier.learning.rates import Rate
+from taskhier.learning.rates import TABLED, Rate
 
 #: What an entry never updated reads as: below every learned value, so that a greedy choice
 #: takes an action never tried only when no action has been tried (see `known`).
@@ -39,12 +39,13 @@ class ValueTable:
     entry's updates; the first sets the entry to its target, the n-th moves it by `rate(n)`.
     """
 
-    __slots__ = ("default", "name", "rate", "values", "visits")
+    __slots__ = ("default", "name", "rate", "rates", "values", "visits")
 
     def __init__(self, name: str, default: float = UNTRIED, rate: Rate | None = None) -> None:
         self.name = name
         self.default = default
         self.rate = rate or Rate()
+        self.rates = self.rate.table()
         self.values: dict[Hashable, float] = {}
         self.visits: dict[Hashable, int] = {}
 
@@ -61,7 +62,9 @@ class ValueTable:
             values[key] = target
             return True
         old = values[key]
-        new = values[key] = old + self.rate(n) * (target - old)
+        rates = self.rates
+        rate = rates[n] if n < TABLED else self.rate(n)
+        new = values[key] = old + rate * (target - old)
         return new != old
 
     def __len__(self) -> int:
@@ -110,6 +113,7 @@ class RowTable(ValueTable):
         self.name = name
         self.default = default
         self.rate = rate or Rate()
+        self.rates = self.rate.table()
         self.actions = list(actions)
         self.index = {action: i for i, action in enumerate(self.actions)}
         self.rows: dict[Hashable, tuple[list[float], list[int]]] = {}
@@ -134,7 +138,7 @@ class RowTable(ValueTable):
             self.written += 1
             values[i] = target
         else:
-            values[i] += self.rate(n) * (target - values[i])
+            values[i] += (self.rates[n] if n < TABLED else self.rate(n)) * (target - values[i])
 
     def get(self, key: Hashable) -> float:
         state, action = _pair(key)
