@@ -17,6 +17,7 @@ from taskhier.learning import (
 )
 from taskhier.learning import train as train_seed
 from taskhier.learning.graph import Context
+from taskhier.learning.tables import LOOPING
 
 
 def train(learner: HierarchicalLearner | FlatQLearner, episodes: int) -> None:
@@ -127,6 +128,11 @@ def test_a_move_into_a_wall_is_a_known_self_loop_and_never_greedy() -> None:
     left = [a.name for a in flat.actions].index("left")
     assert flat.loops[(0, left)] is True and flat.loops[(1, left)] is False
     assert flat.greedy(None, Context(), {"cell": 0}).name == "right"
+    for state, ranked in flat.masked.items():
+        values = flat.table.peek(state)
+        loops = [flat.loops.get((state, i)) for i in range(len(values))]
+        expected = [LOOPING if f else v for f, v in zip(loops, values, strict=True)]
+        assert any(loops) and ranked == expected, "ranked values kept in step"
     maxq = HierarchicalLearner(corridor_problem(length=6, door=3), alpha=0.5, seed=2)
     train(maxq, 200)
     walls = {key for (module, key), flag in maxq.loops.items() if flag}

@@ -55,8 +55,11 @@ class EpsilonGreedy:
     def pick(self, module: str, values: Sequence[float], rng: np.random.Generator) -> int:
         if rng.random() < self.epsilon:
             return int(rng.integers(len(values)))
-        untried = untried_index(values)
-        return greedy_index(values) if untried is None else untried
+        if min(values) <= UNTRIED_LIMIT:
+            for i, value in enumerate(values):
+                if LOOPING_LIMIT < value <= UNTRIED_LIMIT:
+                    return i
+        return greedy_index(values)
 
     def subtask_ended(self, module: str) -> None:
         """ε-greedy keeps no per-module schedule."""

@@ -59,10 +59,10 @@ class FlatQLearner:
         self.env_seed = seed
         self.steps = 0
         self.episodes = 0
-        self._last: tuple[list[float], list[int], int] | None = None
+        self._last: tuple[list[float], list[int], int, Any] | None = None
         self._before: Any = None
         self.loops: dict[tuple[Any, int], bool] = {}
-        self.looping: set[Any] = set()
+        self.masked: dict[Any, list[float]] = {}
         self._reward = 0.0
         self._flushing = False
         policy = problem.flat.policy
@@ -72,26 +72,54 @@ class FlatQLearner:
     def decide(self, inst: Instance) -> Any:
         """Learn from the last step, then pick the next action in the instance's state."""
         state = inst.state
-        values, visits = self.table.row(state)
+        table = self.table
+        found = table.rows.get(state)
+        values, visits = table.row(state) if found is None else found
         last = self._last
-        if last is not None:
-            self._note_loop(last[2], state)
-        ranked = self._ranked(state, values)
-        if last is not None:
-            self._update(last, self._reward + self.gamma * known(max(ranked)))
+        masked = self.masked
+        if last is None:
+            ranked = masked.get(state, values)
+        else:
+            was_values, was_visits, was_index, before = last
+            if self.loops.get((before, was_index)) is not False:
+                self._note_loop(was_index, state)
+            ranked = masked.get(state, values)
+            target = self._reward + self.gamma * known(max(ranked))
+            table.learn(was_values, was_visits, was_index, target)
+            self._last = None
         if self._flushing:
-            return self.actions[greedy_index(ranked)].action
-        index = self.exploration.pick("flat", ranked, self.rng)
-        self._last = (values, visits, index)
+            index = greedy_index(ranked)
+        else:
+            index = self.exploration.pick("flat", ranked, self.rng)
+            self._last = (values, visits, index, state)
+        if last is not None and last[3] in masked:
+            self._unmask(last)
         self._before = state
         return self.actions[index].action
 
     def _ranked(self, state: Any, values: list[float]) -> list[float]:
         """The state's values with its known self-loops ranked last (`tables.LOOPING`)."""
-        if state not in self.looping:
-            return values
+        return self.masked.get(state, values)
+
+    def _mask(self, state: Any) -> None:
+        """Keep the state's ranked values (its values with its known self-loops as
+        `tables.LOOPING`) while it has a known self-loop, so that deciding reads them
+        without building them."""
         loops = self.loops
-        return [LOOPING if loops.get((state, i)) else v for i, v in enumerate(values)]
+        values = self.table.peek(state)
+        if any(loops.get((state, i)) for i in range(len(values))):
+            self.masked[state] = [
+                LOOPING if loops.get((state, i)) else v for i, v in enumerate(values)
+            ]
+        else:
+            self.masked.pop(state, None)
+
+    def _unmask(self, last: tuple[list[float], list[int], int, Any]) -> None:
+        """Carry the last update into its state's ranked values (after the choice made with
+        them, which saw the values before it, as a copy made before it would)."""
+        ranked = self.masked.get(last[3])
+        if ranked is not None and not self.loops.get((last[3], last[2])):
+            ranked[last[2]] = last[0][last[2]]
 
     def _note_loop(self, index: int, state: Any) -> None:
         """Keep whether the last action is a known self-loop in its state (each time it was
@@ -106,22 +134,20 @@ class FlatQLearner:
         if now == was:
             return
         loops[key] = now
-        if now:
-            self.looping.add(before)
-        elif before in self.looping and not any(
-            loops.get((before, i)) for i in range(len(self.actions))
-        ):
-            self.looping.discard(before)
+        if now or was:
+            self._mask(before)
 
-    def _update(self, last: tuple[list[float], list[int], int], target: float) -> None:
-        values, visits, index = last
+    def _update(self, last: tuple[list[float], list[int], int, Any], target: float) -> None:
+        values, visits, index, _ = last
         self.table.learn(values, visits, index, target)
         self._last = None
 
     def set_loops(self, loops: dict[Any, bool]) -> None:
         """Put back the known self-loops of a checkpoint."""
         self.loops = dict(loops)
-        self.looping = {state for (state, _), flag in loops.items() if flag}
+        self.masked = {}
+        for state in {state for (state, _), flag in loops.items() if flag}:
+            self._mask(state)
 
     def greedy(
         self, node: Any, ctx: Context, sensors: Mapping[str, Any], running: tuple[Any, ...] = ()
@@ -154,7 +180,9 @@ class FlatQLearner:
                 break
         if self._last is not None:
             if terminated:
-                self._update(self._last, self._reward + self.gamma * 0.0)
+                last = self._last
+                self._update(last, self._reward + self.gamma * 0.0)
+                self._unmask(last)
             else:
                 self._flushing = True
                 try:
