@@ -98,10 +98,10 @@ class Node:
     store: Any = None
     version: int = 0
     upward: list[Node] = field(default_factory=list)
+    name: str = field(init=False)
 
-    @property
-    def name(self) -> str:
-        return self.module.name
+    def __post_init__(self) -> None:
+        self.name = self.module.name
 
     def exit_in(self, context: Context, state: Any) -> Exit | None:
         """The exit that holds in `state` for this invocation, if any."""
@@ -131,11 +131,13 @@ class Node:
 class Call:
     """A node under one invocation context, with the caches of its values: each keyed by a
     view (one set of sensor values) and the node's version, so that a value is computed once
-    per view and recomputed only after a table below it changed."""
+    per view and recomputed only after a table below it changed. `keys` and `rows` keep
+    its value keys per state, `options` and `eligible` its choices per view."""
 
     node: Node
     context: Context
     keys: dict[Any, list[Any]] = field(default_factory=dict)
+    rows: dict[Any, Any] = field(default_factory=dict)
     value_view: int = -1
     value_version: int = -1
     value: float = 0.0
@@ -145,6 +147,8 @@ class Call:
     values: list[float] = field(default_factory=list)
     options_view: int = -1
     options: list[ActionRef] = field(default_factory=list)
+    eligible_view: int = -1
+    eligible: list[ActionRef] = field(default_factory=list)
 
 
 def state_function(hierarchy: Hierarchy, module: Module) -> StateFunction:

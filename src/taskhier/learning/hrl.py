@@ -20,6 +20,8 @@ exiting ⊗ child is seen after the tick, an ended child is closed when its pare
 from __future__ import annotations
 
 from collections.abc import Mapping
+from itertools import repeat
+from operator import add
 from typing import Any
 
 from taskhier.core.actions import Concurrent, Invoke, Null, Scheme
@@ -63,6 +65,21 @@ class _Store:
         self.internal = internal
         self.leaves = leaves
         self.q = q
+
+
+class _Row:
+    """The value keys of a leaf-level call's actions in one state, and which of them are
+    known self-loops (as of `loops_version`)."""
+
+    __slots__ = ("completion", "leaf", "lookups", "looping", "loops_version", "refs")
+
+    def __init__(self, refs: list[ActionRef], name: str, keys: list[tuple[Any, Any]]) -> None:
+        self.refs = refs
+        self.completion = [k for k, _ in keys]
+        self.leaf = [leaf for _, leaf in keys]
+        self.lookups = [(name, k) for k in self.completion]
+        self.looping: list[int] = []
+        self.loops_version = -1
 
 
 class HierarchicalLearner(EngineLearner):
@@ -112,6 +129,7 @@ class HierarchicalLearner(EngineLearner):
         self.root_call = self._call(self.root, Context())
         self.greedy_memo: dict[tuple[Call, tuple[Any, ...]], tuple[int, ActionRef]] = {}
         self.loops: dict[tuple[str, Any], bool] = {}
+        self.loops_version = 0
         super().__init__(
             problem,
             problem.hierarchy,
@@ -220,22 +238,36 @@ class HierarchicalLearner(EngineLearner):
     ) -> list[float]:
         """The values of a leaf-level node's primitives, in one pass over its tables."""
         store: _Store = call.node.store
-        keys = [self._keys(call, r, state) for r in refs]
+        row = self._row(call, refs, state)
         if self.smdp:
-            q, default = store.q.values, store.q.default
-            values = [q.get(key, default) for key, _ in keys]
+            q = store.q
+            values = list(map(q.values.get, row.completion, repeat(q.default)))
         else:
             table = store.internal if internal and store.internal else store.completion
-            completion, default = table.values, table.default
-            leaves, zero = store.leaves.values, store.leaves.default
-            values = [leaves.get(leaf, zero) + completion.get(key, default) for key, leaf in keys]
-        loops = self.loops
-        if loops:
-            name = call.node.name
-            for i, (key, _) in enumerate(keys):
-                if loops.get((name, key)):
-                    values[i] = LOOPING
+            leaves = store.leaves
+            values = list(
+                map(
+                    add,
+                    map(leaves.values.get, row.leaf, repeat(leaves.default)),
+                    map(table.values.get, row.completion, repeat(table.default)),
+                )
+            )
+        if self.loops:
+            if row.loops_version != self.loops_version:
+                loops = self.loops
+                row.looping = [i for i, k in enumerate(row.lookups) if loops.get(k)]
+                row.loops_version = self.loops_version
+            for i in row.looping:
+                values[i] = LOOPING
         return values
+
+    def _row(self, call: Call, refs: list[ActionRef], state: Any) -> _Row:
+        """The keys of `refs` in `state`, kept per call and state."""
+        row: _Row | None = call.rows.get(state)
+        if row is None or row.refs is not refs:
+            keys = [self._keys(call, r, state) for r in refs]
+            row = call.rows[state] = _Row(refs, call.node.name, keys)
+        return row
 
     def _patch(self, call: Call, key: Any, leaf: Any) -> None:
         """After a leaf-level node's update of `key` (and `leaf`), recompute only the kept
@@ -247,10 +279,11 @@ class HierarchicalLearner(EngineLearner):
             return
         state = self._state(call.node)
         values = call.values
-        for i, ref in enumerate(refs):
-            ck, lk = self._keys(call, ref, state)
-            if ck == key or (lk is not None and lk == leaf):
-                values[i] = self._qvalue(call, ref, state, True)
+        row = self._row(call, refs, state)
+        leaves = row.leaf
+        for i, ck in enumerate(row.completion):
+            if ck == key or (leaves[i] is not None and leaves[i] == leaf):
+                values[i] = self._qvalue(call, refs[i], state, True)
         call.values_version = call.node.version
 
     def _concurrent_value(self, ref: ActionRef) -> float:
@@ -311,6 +344,8 @@ class HierarchicalLearner(EngineLearner):
         node = call.node
         if node.simple:
             return node.actions
+        if call.eligible_view == self.view:
+            return call.eligible
         out = []
         allowed = node.module.available
         offered = None if allowed is None else allowed(state)
@@ -329,6 +364,7 @@ class HierarchicalLearner(EngineLearner):
                 f"{node.name}: no action can be started in state {state!r} "
                 "(every child's termination already holds)"
             )
+        call.eligible_view, call.eligible = self.view, out
         return out
 
     def _ended_at_once(self, call: Call, alone: bool = False) -> bool:
@@ -409,7 +445,9 @@ class HierarchicalLearner(EngineLearner):
         call = slot.call
         assert call is not None
         if node.learned:
-            refs = kept(self._eligible(call, state), [k.inst.call for k in slot.continuing])
+            refs = self._eligible(call, state)
+            if slot.continuing:
+                refs = kept(refs, [k.inst.call for k in slot.continuing])
             values = self._internal_values(call, refs, state)
             ref = refs[self.exploration.pick(node.name, values, self.rng)]
         else:
@@ -547,27 +585,27 @@ class HierarchicalLearner(EngineLearner):
                 leaf = self._keys(slot.call, ref, slot.pending_state)[1]
                 if node.store.leaves.update(leaf, reward):
                     self._changed(node)
+        key, leaf = self._keys(slot.call, ref, slot.pending_state)
         if after is _MISSING:
             after = self._state(node)
         if node.learned and not slot.lockstep and not ended:
-            self._note_loop(slot, reward, after)
-        self._learn(slot, ref, reward, steps, ended, after)
+            self._note_loop(slot, reward, after, key)
+        self._learn(slot, ref, reward, steps, ended, after, key)
         if node.simple:
-            key, leaf = self._keys(slot.call, ref, slot.pending_state)
             self._patch(slot.call, key, None if self.smdp else leaf)
         slot.total += (self.gamma**slot.duration) * reward
         slot.duration += steps
         slot.pending = None
 
-    def _note_loop(self, slot: Slot, reward: float, after: Any) -> None:
+    def _note_loop(self, slot: Slot, reward: float, after: Any, completion: Any) -> None:
         """Keep whether the action just settled (a primitive, a child's invocation or a ⊗)
         is a known self-loop in its state: each time it was taken there, the sensors were
         the same when it ended, at a cost, and the module went on. Such an
         action ranks below every other in greedy choices and targets: the module would
         decide the same again, so repeating it can only lose. (Learned modules outside a
-        ⊗ only: a ⊗ child standing still can let its sibling end the ⊗.)"""
-        assert slot.call is not None and slot.pending is not None
-        key = (slot.node.name, self._keys(slot.call, slot.pending, slot.pending_state)[0])
+        ⊗ only: a ⊗ child standing still can let its sibling end the ⊗.) `completion` is
+        the action's completion (or Q) key in the state it started in."""
+        key = (slot.node.name, completion)
         was = self.loops.get(key)
         if was is False:
             return
@@ -576,11 +614,13 @@ class HierarchicalLearner(EngineLearner):
         if now != was:
             self.loops[key] = now
             if now or was:
+                self.loops_version += 1
                 self._changed(slot.node)
 
     def set_loops(self, loops: dict[Any, bool]) -> None:
         """Put back the known self-loops of a checkpoint (every value is recomputed)."""
         self.loops = dict(loops)
+        self.loops_version += 1
         for node in self.nodes.values():
             node.version += 1
 
@@ -589,8 +629,17 @@ class HierarchicalLearner(EngineLearner):
             above.version += 1
 
     def _learn(
-        self, slot: Slot, ref: ActionRef, reward: float, steps: int, ended: bool, after: Any
+        self,
+        slot: Slot,
+        ref: ActionRef,
+        reward: float,
+        steps: int,
+        ended: bool,
+        after: Any,
+        first: Any,
     ) -> None:
+        """Update the values of `ref`, which just ended, in the states it ran from (the key
+        `first` in the state it started in)."""
         call = slot.call
         assert call is not None
         node = call.node
@@ -602,8 +651,7 @@ class HierarchicalLearner(EngineLearner):
                 future = known(
                     max(self._qvalue(call, r, after, True) for r in self._options(call, after))
                 )
-            key = self._keys(call, ref, seq[0])[0]
-            if node.store.q.update(key, reward + gamma**steps * future):
+            if node.store.q.update(first, reward + gamma**steps * future):
                 self._changed(node)
             return
         store: _Store = node.store
@@ -614,18 +662,24 @@ class HierarchicalLearner(EngineLearner):
             judged = slot.pending_state if slot.exit_taken else after
             internal = pseudo(judged, call.context.goal) if pseudo is not None else 0.0
         else:
-            best, internal = self._greedy(call, after, [k.inst.call for k in slot.continuing])
+            running = [k.inst.call for k in slot.continuing] if slot.continuing else None
+            best, internal = self._greedy(call, after, running)
             same = not store.internal
             external = internal if same else known(self._qvalue(call, best, after, False))
-        starts = list(enumerate(reversed(seq), 1)) if self.all_states else [(steps, seq[0])]
         table = store.completion
         inner = store.internal
         changed = inner is not None and not inner
-        for n, state in starts:
-            key = self._keys(call, ref, state)[0]
-            changed |= table.update(key, gamma**n * external)
+        if self.all_states and len(seq) > 1:
+            for n, state in enumerate(reversed(seq), 1):
+                key = self._keys(call, ref, state)[0]
+                changed |= table.update(key, gamma**n * external)
+                if inner is not None:
+                    changed |= inner.update(key, gamma**n * internal)
+        else:
+            n = len(seq) if self.all_states else steps
+            changed |= table.update(first, gamma**n * external)
             if inner is not None:
-                changed |= inner.update(key, gamma**n * internal)
+                changed |= inner.update(first, gamma**n * internal)
         if changed:
             self._changed(node)
 
