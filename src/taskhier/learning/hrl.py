@@ -202,7 +202,8 @@ class HierarchicalLearner(EngineLearner):
     def _qvalue(self, call: Call, ref: ActionRef, state: Any, internal: bool) -> float:
         store: _Store = call.node.store
         key, leaf = self._keys(call, ref, state)
-        if self.loops and self.loops.get((call.node.name, key)):
+        loops = self.loops
+        if loops and loops.get((call.node.name, key)):
             return LOOPING
         if self.smdp:
             q = store.q
@@ -238,7 +239,9 @@ class HierarchicalLearner(EngineLearner):
     ) -> list[float]:
         """The values of a leaf-level node's primitives, in one pass over its tables."""
         store: _Store = call.node.store
-        row = self._row(call, refs, state)
+        row = call.rows.get(state)
+        if row is None or row.refs is not refs:
+            row = self._row(call, refs, state)
         if self.smdp:
             q = store.q
             values = list(map(q.values.get, row.completion, repeat(q.default)))
@@ -581,11 +584,11 @@ class HierarchicalLearner(EngineLearner):
                 )
         else:
             reward, steps = slot.reward, 1
-            if not self.smdp:
-                leaf = self._keys(slot.call, ref, slot.pending_state)[1]
-                if node.store.leaves.update(leaf, reward):
-                    self._changed(node)
-        key, leaf = self._keys(slot.call, ref, slot.pending_state)
+            key, leaf = self._keys(slot.call, ref, slot.pending_state)
+            if not self.smdp and node.store.leaves.update(leaf, reward):
+                self._changed(node)
+        if not ref.primitive:
+            key, leaf = self._keys(slot.call, ref, slot.pending_state)
         if after is _MISSING:
             after = self._state(node)
         if node.learned and not slot.lockstep and not ended:
