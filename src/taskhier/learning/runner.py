@@ -209,32 +209,35 @@ class EngineLearner(ABC):
         total = 0.0
         root = self.root_slot
         gamma = problem.gamma
+        channels = problem.reward_channels
+        new_view, tick, after_tick = self.new_view, engine.tick, self.after_tick
+        step, encode, sense = env.step, problem.encode, problem.sensors
+        acting, owners = self.acting, self.owners
         while True:
-            self.new_view(sensors)
+            new_view(sensors)
             self.tick += 1
-            command = engine.tick(sensors)
-            self.after_tick()
+            command = tick(sensors)
+            after_tick()
             if engine.done and not root.exit_taken:
                 total += self._end_root()
                 if max_steps is not None and self.steps - start >= max_steps:
                     break
                 engine.reset()
                 continue
-            obs, reward, terminated, truncated, info = env.step(problem.encode(command))
+            obs, reward, terminated, truncated, info = step(encode(command))
             self.steps += 1
             reward = float(reward)
             self.info = info
-            channels = problem.reward_channels
-            for slot in self.acting:
+            for slot in acting:
                 if slot.channel is not None and channels:
                     slot.reward = float(info["rewards"][slot.channel])
                 else:
                     slot.reward = reward
-            self.acting.clear()
-            for slot in self.owners:
+            acting.clear()
+            for slot in owners:
                 slot.acc_total += (gamma**slot.acc_steps) * reward
                 slot.acc_steps += 1
-            sensors = problem.sensors(obs)
+            sensors = sense(obs)
             self.terminated = bool(terminated)
             self.truncated = bool(truncated)
             if engine.done:
