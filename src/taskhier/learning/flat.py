@@ -92,8 +92,10 @@ class FlatQLearner:
         else:
             index = self.exploration.pick("flat", ranked, self.rng)
             self._last = (values, visits, index, state)
-        if last is not None and last[3] in masked:
-            self._unmask(last)
+        if last is not None:  # `_unmask`, inline on the hot path
+            stale = masked.get(last[3])
+            if stale is not None and not self.loops.get((last[3], last[2])):
+                stale[last[2]] = last[0][last[2]]
         self._before = state
         return self.actions[index].action
 
