@@ -19,13 +19,6 @@ from taskhier.domains.episode_record import Grid, Header, Step
 from taskhier.execution.engine import Engine, Mode
 from taskhier.execution.trace import TickRecord
 
-#: What `Learned.train` sets beside `RunConfig`'s defaults, per domain: the four-room house
-#: learns at its benchmark's constant rate (BENCHMARKS.md, figure 3), with which 20 k steps
-#: give a good policy; taxi keeps the defaults.
-SETTINGS: dict[str, dict[str, Any]] = {
-    "fourroom": {"alpha": 0.5, "schedule": "constant"},
-    "taxi": {},
-}
 #: Names of the four-room moves by effector value, joined as "right+up".
 _MOVE_NAMES = {("x", -1): "left", ("x", 1): "right", ("y", -1): "down", ("y", 1): "up"}
 
@@ -234,8 +227,9 @@ class Learned:
 
     @classmethod
     def train(cls, domain: str, variant: str, steps: int, seed: int, path: Path) -> Learned:
-        """Learn with MAXQ-Q for `steps` primitive steps and save the learner's state to
-        `path`, as a checkpoint with that seed in progress (which `load` reads)."""
+        """Learn with MAXQ-Q (`taskhier learn`'s defaults) for `steps` primitive steps and
+        save the learner's state to `path`, as a checkpoint with that seed in progress (which
+        `load` reads)."""
         from taskhier.domains.learning_domains import DOMAINS
         from taskhier.learning.checkpoint import learner_state
         from taskhier.learning.experiment import (
@@ -245,9 +239,7 @@ class Learned:
             save_progress,
         )
 
-        config = RunConfig(
-            domain=domain, variant=variant, method="maxq", steps=steps, **SETTINGS[domain]
-        )
+        config = RunConfig(domain=domain, variant=variant, method="maxq", steps=steps)
         problem = DOMAINS[domain].require_learnable(domain)(variant, config.abstraction)
         learner = build_learner(config, problem, seed)
         while learner.steps < steps:
