@@ -591,8 +591,8 @@ class HierarchicalLearner(EngineLearner):
             key, leaf = self._keys(slot.call, ref, slot.pending_state)
         if after is _MISSING:
             after = self._state(node)
-        if node.learned and not slot.lockstep and not ended:
-            self._note_loop(slot, reward, after, key)
+        if node.learned and not slot.lockstep:
+            self._note_loop(slot, reward, after, key, ended)
         self._learn(slot, ref, reward, steps, ended, after, key)
         if node.simple:
             self._patch(slot.call, key, None if self.smdp else leaf)
@@ -600,19 +600,23 @@ class HierarchicalLearner(EngineLearner):
         slot.duration += steps
         slot.pending = None
 
-    def _note_loop(self, slot: Slot, reward: float, after: Any, completion: Any) -> None:
+    def _note_loop(
+        self, slot: Slot, reward: float, after: Any, completion: Any, ended: bool
+    ) -> None:
         """Keep whether the action just settled (a primitive, a child's invocation or a ⊗)
         is a known self-loop in its state: each time it was taken there, the sensors were
         the same when it ended, at a cost, and the module went on. Such an
         action ranks below every other in greedy choices and targets: the module would
         decide the same again, so repeating it can only lose. (Learned modules outside a
         ⊗ only: a ⊗ child standing still can let its sibling end the ⊗.) `completion` is
-        the action's completion (or Q) key in the state it started in."""
+        the action's completion (or Q) key in the state it started in. An action that
+        `ended` the module is an outcome that did not loop: a rainy move that once
+        stayed short of its goal is cleared by the first time it reaches it."""
         key = (slot.node.name, completion)
         was = self.loops.get(key)
         if was is False:
             return
-        stayed = after == slot.pending_state and self.sensors == slot.pending_sensors
+        stayed = not ended and after == slot.pending_state and self.sensors == slot.pending_sensors
         now = stays_a_loop(was, stayed and reward < 0)
         if now != was:
             self.loops[key] = now

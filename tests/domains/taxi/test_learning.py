@@ -91,3 +91,24 @@ def test_the_best_strict_execution_is_exact_and_locked_in_only_by_the_fickle_pas
     for name in ("dry", "rainy", "dietterich"):
         assert strict_optimum(name) == pytest.approx(optimal_mean_return(name), abs=1e-6), name
     assert 0 < strict_optimum("rainy-fickle") < optimal_mean_return("rainy-fickle") - 1.0
+
+
+def test_the_only_move_into_y_stays_open_under_rain() -> None:
+    """Under rain south from (3, 0), the only way into Y, stays put one time in five; that
+    outcome may flag it a self-loop, and the first time it reaches Y (ending Navigate) must
+    clear the flag, or no greedy taxi ever reaches Y again (issue 13)."""
+    problem = taxi_problem("rainy")
+    learner = HierarchicalLearner(problem, method="maxq", rate=Rate(1.0, "visits", 10), seed=0)
+    while learner.steps < 20_000:
+        learner.run_episode()
+    into_y = ("Navigate", (3, 0, (("target", 2), ("goal", ("at_Y", None))), "south"))
+    assert learner.loops.get(into_y) is False
+    assert evaluate(problem, mode="polling").mean == pytest.approx(
+        optimal_mean_return("rainy"), abs=0.3
+    )
+
+
+def test_maxq_learns_dietterichs_fickle_taxi() -> None:
+    config = RunConfig("taxi", "dietterich-fickle", "maxq", steps=30_000, eval_every=30_000)
+    run = train(config, taxi_problem("dietterich-fickle"), seed=1)
+    assert run.curve[-1][1] == pytest.approx(optimal_mean_return("dietterich-fickle"), abs=0.3)
