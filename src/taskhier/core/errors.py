@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+from pathlib import Path
 from typing import Any
 
 #: The parts of a module (and of an engine) whose failures a `ModuleError` reports.
@@ -24,6 +25,17 @@ STAGES = (
 
 class HierarchyError(ValueError):
     """A hierarchy definition is inconsistent; raised when the hierarchy is built."""
+
+
+class RecordError(ValueError):
+    """A record file (a match, an episode) that cannot be read: names the file, the line and
+    the field, so that a fault in a long log is found at once."""
+
+    def __init__(self, path: Path, line: int, field: str, problem: str) -> None:
+        super().__init__(f"{path}:{line}: {field}: {problem}")
+        self.path = path
+        self.line = line
+        self.field = field
 
 
 class ExecutionError(RuntimeError):

@@ -18,6 +18,7 @@ from pathlib import Path
 from types import TracebackType
 from typing import IO, Any
 
+from taskhier.core.errors import RecordError
 from taskhier.execution.trace import TickRecord
 
 FORMAT = "taskhier-episode-record"
@@ -39,14 +40,8 @@ Cell = tuple[int, int]
 Segment = tuple[int, int, int, int]
 
 
-class EpisodeRecordError(ValueError):
+class EpisodeRecordError(RecordError):
     """An episode record that cannot be read: names the file, the line and the field."""
-
-    def __init__(self, path: Path, line: int, field: str, problem: str) -> None:
-        super().__init__(f"{path}:{line}: {field}: {problem}")
-        self.path = path
-        self.line = line
-        self.field = field
 
 
 @dataclass(frozen=True)

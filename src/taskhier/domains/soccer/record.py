@@ -25,6 +25,7 @@ from dataclasses import asdict, dataclass, field
 from pathlib import Path
 from typing import TYPE_CHECKING, Any, Protocol, runtime_checkable
 
+from taskhier.core.errors import RecordError
 from taskhier.domains.soccer.sim.interface import TICK
 
 if TYPE_CHECKING:
@@ -69,16 +70,6 @@ FIELDS: dict[str, dict[str, str]] = {
 }
 #: Digits the positions, headings and velocities are rounded to (millimetres, milliradians).
 DIGITS = 3
-
-
-class RecordError(ValueError):
-    """A match record that cannot be read: names the file, the line and the field."""
-
-    def __init__(self, path: Path, line: int, field: str, problem: str) -> None:
-        super().__init__(f"{path}:{line}: {field}: {problem}")
-        self.path = path
-        self.line = line
-        self.field = field
 
 
 @dataclass(frozen=True)
