@@ -427,14 +427,17 @@ def _train_parallel(
             steps=int(current["steps"]),
         )
 
+    def write() -> None:
+        if args.checkpoint is not None:
+            state = None if pending is None or current is None else current["learner"]
+            save_progress(args.checkpoint, config, finished, pending, state, seeds=seeds)
+
     def save(index: int, result: RunResult) -> None:
         nonlocal pending
         finished.append(result)
         if pending is not None and pending.seed == result.seed:
             pending = None
-        if args.checkpoint is not None:
-            state = None if pending is None or current is None else current["learner"]
-            save_progress(args.checkpoint, config, finished, pending, state, seeds=seeds)
+        write()
 
     label = f"{args.method} on {args.domain}-{config.variant}: seeds"
     try:
@@ -447,6 +450,8 @@ def _train_parallel(
             on_done=save,
         )
     except KeyboardInterrupt:
+        # The interrupt may have cut the last seed's save short: write what the message says.
+        write()
         where = f", saved to {args.checkpoint}" if args.checkpoint else ""
         print(
             f"taskhier learn: interrupted with {len(finished)} of {len(seeds)} seeds "
