@@ -3,11 +3,14 @@
 MAXQ-Q (with abstraction, on the default schedule: α·k/(k+n−1) per entry visit) learns on
 the rainy, fickle taxi. Its greedy policy executed by polling (hierarchically greedy) is
 evaluated exactly on the variant's model every --eval-every steps, so its curve shows
-whether it stays within 0.1 of the best observation policy; at the end the same values are
-also executed strictly (hierarchical), evaluated over every start state several times. The
-exact optimum of the variant knows the hidden fickle phase, so it is an upper bound for any
-policy on observations; the rainy-optimal policy, evaluated exactly on the fickle model, is
-an observation policy and so a lower bound for the best one.
+whether it stays within 0.1 of the best observation policy. The same values executed
+strictly (hierarchical) are evaluated exactly too, at every evaluation
+(`taxi.strict.strict_policy_return`), against the best strict execution on observations
+(`strict_optimum`); at the end both executions are also run as episodes from every start
+state, a Monte-Carlo check of the exact figures. The exact optimum of the variant knows the
+hidden fickle phase, so it is an upper bound for any policy on observations; the
+rainy-optimal policy, evaluated exactly on the fickle model, is an observation policy and
+so a lower bound for the best one.
 
 Usage: python benchmarks/taxi_stochastic.py [--seeds 10] [--steps 150000] [--json]
 """
@@ -23,7 +26,7 @@ import numpy as np
 
 from taskhier.domains.taxi import taxi_problem
 from taskhier.domains.taxi.model import optimal_mean_return, optimal_policy, taxi_mdp
-from taskhier.domains.taxi.strict import strict_optimum
+from taskhier.domains.taxi.strict import strict_optimum, strict_policy_return
 from taskhier.learning import RunConfig, evaluate, policy_evaluation, train
 from taskhier.learning.experiment import RunResult
 from taskhier.parallel import run_seeds
@@ -35,11 +38,17 @@ def one_seed(job: tuple[int, int, int, int]) -> dict[str, Any]:
     seed, steps, repeats, every = job
     problem = taxi_problem(VARIANT)
     config = RunConfig("taxi", VARIANT, "maxq", steps=steps, eval_every=every)
-    result = train(config, problem, seed)
-    out: dict[str, Any] = {"seed": seed, "curve": result.curve}
+    strict: list[tuple[int, float]] = []
+
+    def evaluate_strictly(result: RunResult, _state: dict[str, Any]) -> None:
+        strict.append((result.curve[-1][0], strict_policy_return(VARIANT, problem)))
+
+    trained = train(config, problem, seed, on_checkpoint=evaluate_strictly)
+    out: dict[str, Any] = {"seed": seed, "curve": trained.curve, "strict_curve": strict}
     for mode in ("hierarchical", "polling"):
-        result = evaluate(problem, mode=mode, repeats=repeats, seed=50_000 + seed * 10_000)
-        out[mode] = {"mean": result.mean, "stdev": result.stdev, "episodes": result.episodes}
+        run = evaluate(problem, mode=mode, repeats=repeats, seed=50_000 + seed * 10_000)
+        out[mode] = {"mean": run.mean, "stdev": run.stdev, "episodes": run.episodes}
+    out["hierarchical"]["exact"] = strict[-1][1]
     return out
 
 
@@ -49,6 +58,12 @@ def observation_policy_value(name: str, policy: np.ndarray) -> float:
     actions = policy[model.observation]
     values = policy_evaluation(model.mdp, actions)
     return float(np.dot(model.start, values))
+
+
+def _spread(values: list[float]) -> dict[str, float | None]:
+    """Mean and 95 % half-width over seeds."""
+    ci = 1.96 * statistics.stdev(values) / len(values) ** 0.5 if len(values) > 1 else None
+    return {"mean": statistics.fmean(values), "ci95": ci}
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -81,10 +96,7 @@ def main(argv: list[str] | None = None) -> int:
     }
     for mode in ("hierarchical", "polling"):
         means = [r[mode]["mean"] for r in runs]
-        report[mode] = {
-            "mean": statistics.fmean(means),
-            "ci95": 1.96 * statistics.stdev(means) / len(means) ** 0.5 if len(means) > 1 else None,
-        }
+        report[mode] = {"monte_carlo_mean": statistics.fmean(means), **_spread(means)}
     curves = [RunResult(r["seed"], [(int(a), float(b)) for a, b in r["curve"]]) for r in runs]
     stays = [c.stays_within(lower, 0.1) for c in curves]
     report["polling_curve"] = {
@@ -94,7 +106,19 @@ def main(argv: list[str] | None = None) -> int:
         "final": [c.curve[-1][1] for c in curves],
         "worst_after_half": min(v for c in curves for s, v in c.curve if s >= args.steps // 2),
     }
-    diffs = [r["polling"]["mean"] - r["hierarchical"]["mean"] for r in runs]
+    best_strict = strict_optimum(VARIANT)
+    strict_curves = [
+        RunResult(r["seed"], [(int(a), float(b)) for a, b in r["strict_curve"]]) for r in runs
+    ]
+    strict_stays = [c.stays_within(best_strict, 0.1) for c in strict_curves]
+    report["strict_curve"] = {
+        "exact": True,
+        "final": [c.curve[-1][1] for c in strict_curves],
+        **_spread([c.curve[-1][1] for c in strict_curves]),
+        "steps_to_stay_within_0.1_of_strict_optimum": strict_stays,
+        "seeds_staying_within_0.1": sum(s is not None for s in strict_stays),
+    }
+    diffs = [r["polling"]["mean"] - r["hierarchical"]["exact"] for r in runs]
     report["polling_minus_strict"] = {
         "mean": statistics.fmean(diffs),
         "seeds_polling_better": sum(d > 0 for d in diffs),
@@ -108,11 +132,16 @@ def main(argv: list[str] | None = None) -> int:
     )
     print(f"  exact optimum (knows the fickle phase, upper bound): {upper:.3f}")
     print(f"  rainy-optimal observation policy (lower bound):      {lower:.3f}")
-    print(f"  best strict execution of the hierarchy (exact DP):   {strict_optimum(VARIANT):.3f}")
+    print(f"  best strict execution on observations (exact):      {best_strict:.3f}")
+    p, q = report["polling_curve"], report["strict_curve"]
+    print(f"  learned values, polling, exact: {statistics.fmean(p['final']):.3f}")
+    print(
+        f"  learned values, strict, exact:  {q['mean']:.3f} ± {q['ci95'] or 0:.3f}; stays within "
+        f"0.1 of {best_strict:.3f} on {q['seeds_staying_within_0.1']} of {args.seeds} seeds"
+    )
     for mode in ("hierarchical", "polling"):
-        ci = report[mode]["ci95"]
-        print(f"  learned values, {mode:12}: {report[mode]['mean']:.3f} ± {ci or 0:.3f}")
-    p = report["polling_curve"]
+        m = report[mode]
+        print(f"  Monte-Carlo check, {mode:12}: {m['monte_carlo_mean']:.3f} ± {m['ci95'] or 0:.3f}")
     print(
         f"  polling, exact: stays within 0.1 of {lower:.3f} on {p['seeds_staying_within_0.1']} "
         f"of {args.seeds} seeds, from {p['steps_to_stay_within_0.1_of_lower_bound']}; worst "

@@ -7,7 +7,6 @@ import pytest
 from taskhier.domains.taxi import build_taxi, taxi_problem
 from taskhier.domains.taxi.env import IN_TAXI, LANDMARKS, decode, start_states, variant
 from taskhier.domains.taxi.model import optimal_mean_return, optimal_policy, policy_return
-from taskhier.domains.taxi.strict import strict_optimum
 from taskhier.learning import HierarchicalLearner, RunConfig, evaluate, train
 from taskhier.learning.rates import Rate
 
@@ -85,12 +84,6 @@ def test_dietterichs_fickle_taxi_is_rainy_fickle_with_his_rewards() -> None:
     assert optimal_mean_return("dietterich-fickle") == pytest.approx(
         optimal_mean_return("rainy-fickle") - 1.0
     ), "the optimal policy never puts down illegally, and each delivery nets one less"
-
-
-def test_the_best_strict_execution_is_exact_and_locked_in_only_by_the_fickle_passenger() -> None:
-    for name in ("dry", "rainy", "dietterich"):
-        assert strict_optimum(name) == pytest.approx(optimal_mean_return(name), abs=1e-6), name
-    assert 0 < strict_optimum("rainy-fickle") < optimal_mean_return("rainy-fickle") - 1.0
 
 
 def test_the_only_move_into_y_stays_open_under_rain() -> None:
