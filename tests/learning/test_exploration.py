@@ -16,3 +16,16 @@ def test_an_untried_action_is_explored_first_but_never_greedy_while_one_was_trie
     assert EpsilonGreedy(0.0).pick("M", tried, rng) == 1
     picks = {Boltzmann(0.05).pick("M", tried, rng) for _ in range(50)}
     assert picks == {1}, "a cold Boltzmann is greedy"
+
+
+def test_greedy_index_takes_the_first_of_equal_values_as_a_scan_does() -> None:
+    rng = np.random.default_rng(3)
+    for _ in range(500):
+        values = [float(v) for v in rng.integers(-3, 3, size=int(rng.integers(1, 7)))]
+        values = [-0.0 if v == 0 and rng.random() < 0.5 else v for v in values]
+        scan = 0
+        for i in range(1, len(values)):
+            if values[i] > values[scan]:
+                scan = i
+        assert greedy_index(values) == scan
+        assert greedy_index(tuple(values)) == scan

@@ -26,7 +26,11 @@ class Exploration(Protocol):
 
 def greedy_index(values: Sequence[float]) -> int:
     """Index of the largest value; ties go to the first (deterministic). An action never
-    tried reads as `tables.UNTRIED`, so it is the greedy one only when none was tried."""
+    tried reads as `tables.UNTRIED`, so it is the greedy one only when none was tried.
+    (`max` keeps the first of equal values and `index` finds the first equal one: the same
+    index as a scan, for the numbers tables hold, without a Python loop.)"""
+    if isinstance(values, list):
+        return values.index(max(values))
     best = 0
     for i in range(1, len(values)):
         if values[i] > values[best]:
