@@ -32,7 +32,7 @@ from taskhier.learning.graph import ActionRef, Call, Context, Node, compile_grap
 from taskhier.learning.problem import NoAbstraction, Problem
 from taskhier.learning.rates import Rate
 from taskhier.learning.runner import EngineLearner, Slot
-from taskhier.learning.tables import LOOPING, ValueTable, known, stays_a_loop
+from taskhier.learning.tables import LOOPING, UNTRIED_LIMIT, ValueTable, known, stays_a_loop
 
 METHODS = ("maxq", "smdp")
 _MISSING = object()
@@ -54,9 +54,9 @@ def kept(refs: list[ActionRef], running: list[Invoke | None]) -> list[ActionRef]
 
 
 class _Store:
-    """The tables of one node."""
+    """The tables of one node, and whether its decisions may take `_decide_leaf` (`quick`)."""
 
-    __slots__ = ("completion", "internal", "leaves", "q")
+    __slots__ = ("completion", "internal", "leaves", "q", "quick")
 
     def __init__(
         self, completion: ValueTable, internal: ValueTable | None, leaves: ValueTable, q: ValueTable
@@ -65,6 +65,7 @@ class _Store:
         self.internal = internal
         self.leaves = leaves
         self.q = q
+        self.quick = False
 
 
 class _Row:
@@ -121,6 +122,10 @@ class HierarchicalLearner(EngineLearner):
             node.store = _Store(
                 self.completion[name], self.internal.get(name), self.leaves[name], self.q[name]
             )
+            node.store.quick = (
+                method == "maxq" and node.simple and node.learned and node.store.internal is None
+            )
+        self.gamma_once = self.gamma**1
         self.calls: dict[tuple[str, Context], Call] = {}
         self.call_of: dict[Invoke, Call] = {}
         for node in self.nodes.values():
@@ -442,6 +447,8 @@ class HierarchicalLearner(EngineLearner):
             return self._flush_choice(slot, inst, state)
         if slot.open:
             if slot.pending is not None:
+                if node.store.quick and not slot.lockstep:
+                    return self._decide_leaf(slot, state)
                 self.settle(slot, False, state)
         else:
             self.open_slot(slot, self.call_of.get(inst.call, self.root_call), False)  # type: ignore[arg-type]
@@ -457,6 +464,51 @@ class HierarchicalLearner(EngineLearner):
             given = None if slot.lockstep or slot is self.root_slot else inst.call
             ref = node.fixed_choice(state, call.context, given)
         self.begin(slot, ref, state)
+        return ref.action
+
+    def _decide_leaf(self, slot: Slot, state: Any) -> Any:
+        """`decide` at its commonest moment, inline: a leaf-level learned module (every
+        action primitive and always available, no pseudo-reward, not in lockstep) learns
+        from the primitive that just finished and chooses the next. The same steps in the
+        same order as `settle`, `_learn`, `_patch` and `begin` take, so the same values and
+        draws: only the kept values whose completion entry the update changed are read
+        again (the leaf update, if any, came before they were computed)."""
+        call: Call = slot.call  # type: ignore[assignment]
+        node = slot.node
+        store: _Store = node.store
+        ref: ActionRef = slot.pending  # type: ignore[assignment]
+        reward = slot.reward
+        key, leaf = self._keys(call, ref, slot.pending_state)
+        if store.leaves.update(leaf, reward):
+            self._changed(node)
+        if self.loops.get((node.name, key)) is not False:
+            self._note_loop(slot, reward, state, key, False)
+        refs = self._options(call, state)
+        values = self._internal_values(call, refs, state)
+        top = max(values)
+        if top <= UNTRIED_LIMIT:
+            top = 0.0
+        if store.completion.update(key, self.gamma_once * top):
+            self._changed(node)
+            row = self._row(call, refs, state)
+            for i, completion in enumerate(row.completion):
+                if completion == key:
+                    values[i] = self._qvalue(call, refs[i], state, True)
+            call.values_version = node.version
+        slot.total += (self.gamma**slot.duration) * reward
+        slot.duration += 1
+        actions = node.actions
+        if refs is not actions:
+            values = self._internal_values(call, actions, state)
+        ref = actions[self.exploration.pick(node.name, values, self.rng)]
+        slot.pending = ref
+        slot.pending_state = state
+        slot.pending_sensors = self.sensors
+        slot.seq = [state]
+        slot.tick = self.tick
+        slot.exit_taken = False
+        slot.interrupted = False
+        self.acting.append(slot)
         return ref.action
 
     def _flush_choice(self, slot: Slot, inst: Instance, state: Any) -> Any:
