@@ -65,6 +65,26 @@ def test_manual_clock_is_read_once_per_tick() -> None:
     assert engine.time == 10.25
 
 
+def test_the_clock_is_the_engines_clock_of_the_moment() -> None:
+    class Doubled(StepClock):
+        def tick(self) -> float:
+            return 2 * super().tick()
+
+    shared = StepClock(0.5)
+    engine = Engine(Hierarchy(Module("Root", actions=(NULL,))), clock=shared)
+    other = Engine(Hierarchy(Module("Root", actions=(NULL,))), clock=shared)
+    engine.tick({})
+    other.tick({})
+    engine.tick({})
+    assert (engine.time, other.time, shared.count, engine.tick_no) == (1.5, 1.0, 3, 2)
+    engine.clock = Doubled(0.25)
+    engine.tick({})
+    assert engine.time == 0.5
+    engine.clock = ManualClock(start=7.0)
+    engine.tick({})
+    assert engine.time == 7.0
+
+
 def test_record_needs_tracing() -> None:
     engine = Engine(Hierarchy(Module("Root", actions=(NULL,))))
     engine.tick({})
@@ -259,9 +279,11 @@ def test_a_detached_listener_is_not_called_and_detaching_twice_is_harmless() -> 
 def test_without_listeners_the_tick_is_the_plain_method_again() -> None:
     engine = Engine(sonar_robot())
     detach = engine.add_listener(lambda e: None)
-    assert "tick" in vars(engine)
+    assert vars(engine)["tick"] == engine._listened_tick
     detach()
-    assert "tick" not in vars(engine), "no listener: no wrapper in front of Engine.tick"
+    # no listener: no wrapper in front of the tick (the generated one when compiled)
+    assert vars(engine).get("tick") is engine._fast_tick
+    assert (engine._fast_tick is None) is (not engine.compiled)
     checked = Engine(sonar_robot(), check_sensors=True)
     checked.add_listener(lambda e: None)()
     with pytest.raises(ExecutionError, match="missing 'sonar'"):

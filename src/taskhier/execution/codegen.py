@@ -18,16 +18,18 @@ instance and the stage of the user's function called there (`__stages__`), so th
 from __future__ import annotations
 
 from collections.abc import Callable, Iterable, Mapping
-from typing import TYPE_CHECKING, Any
+from typing import TYPE_CHECKING, Any, cast
 
 from taskhier.core.actions import Action, Concurrent, Invoke, Null, Primitive, Scheme, Sequential
 from taskhier.core.module import InstancePolicy
+from taskhier.execution.clock import StepClock
 from taskhier.execution.compile import (
     GENERATED,
     SOURCE,
     Source,
     sense_lines,
 )
+from taskhier.execution.failures import explain
 from taskhier.execution.instance import ACTIVE, EXITED, STARTED
 from taskhier.execution.plans import (
     ConcurrentPlan,
@@ -63,12 +65,14 @@ class Variants:
         """Install the traced or untraced functions (generating them the first time)."""
         built = self._built.get(traced)
         if built is None:
-            self._built[traced] = Builder(self.engine, self.facts, traced)
-            return
-        for inst, run in built.runs:
-            inst.run = run
-            for plan in inst.plans.values():  # a goal's plan made since steps itself
-                plan.go = built.goes.get(plan, plan.step)
+            built = self._built[traced] = Builder(self.engine, self.facts, traced)
+        else:
+            for inst, run in built.runs:
+                inst.run = run
+                for plan in inst.plans.values():  # a goal's plan made since steps itself
+                    plan.go = built.goes.get(plan, plan.step)
+        self.engine._fast_tick = built.tick
+        self.engine._bind_tick()
 
 
 def compile_engine(engine: Engine) -> Variants:
@@ -216,24 +220,31 @@ class Builder:
                 self.goes[plan] = plan.go
             inst.run = self._run(inst, checked)
             self.runs.append((inst, inst.run))
+        self.tick = self._tick()
         self.bodies.clear()  # the sources served inlining; 600 engines must not keep them
         self.senses.clear()
 
     # ------------------------------------------------------------------- helpers
-    def _fits(self, key: object, src: Source) -> bool:
+    def _fits(self, key: object, src: Source, longest: int = INLINE_LINES) -> bool:
         """Whether the body generated for `key` is known and short enough to inline."""
         body = self.bodies.get(key)
         if body is None:
             return False
         size = len(body[0].lines)
-        return size <= INLINE_LINES and len(src.lines) + size <= HOST_LINES
+        return size <= longest and len(src.lines) + size <= HOST_LINES
 
     def _call(
-        self, src: Source, env: dict[str, Any], key: object, function: Callable[[], int], out: str
+        self,
+        src: Source,
+        env: dict[str, Any],
+        key: object,
+        function: Callable[[], int],
+        out: str,
+        longest: int = INLINE_LINES,
     ) -> None:
         """Lines that set `out` to what `function()` returns: its body inlined when known
-        and short enough, else a call."""
-        if self._fits(key, src):
+        and short enough (`longest` lines), else a call."""
+        if self._fits(key, src, longest):
             body, mine = self.bodies[key]
             body.inline(src, env, mine, out)
             return
@@ -265,6 +276,50 @@ class Builder:
         function: Callable[[], int] = src.build(name, f"{GENERATED}{title}>", env)
         self.bodies[key] = (src, env)
         return function
+
+    # ------------------------------------------------------------------- the tick
+    def _tick(self) -> Callable[[Mapping[str, Any]], dict[str, Any]]:
+        """`Engine.tick` for this engine, with the root's run inlined: the tick number,
+        sensors, command and trace are locals from the start, and a `StepClock` (the
+        default) is advanced without a call (any other clock is called)."""
+        engine = self.engine
+        root = engine.root
+        env: dict[str, Any] = {
+            "engine": engine,
+            "root": root,
+            "root_call": engine._root_call,
+            "StepClock": StepClock,
+            "explain": explain,
+        }
+        src = Source("def tick(sensors):")
+        src.add("if engine.done: engine._halted()")
+        src.add("engine.tick_no = tick = engine.tick_no + 1")
+        src.add("clock = engine.clock")
+        src.block("if clock.__class__ is StepClock:")
+        src.add("clock.count = count = clock.count + 1")
+        src.add("engine.time = count * clock.period")
+        src.end()
+        src.add("else: engine.time = clock.tick()")
+        src.add("engine.sensors = sensors")
+        src.add("engine.command = command = {}")
+        if self.traced:
+            src.add("engine.raw = trace = []")
+            src.add("append = trace.append")
+        src.block("try:")
+        src.add("if not root.active: root.start(root_call)")
+        self._call(src, env, root, root.run, "result", HOST_LINES)  # called by nothing else
+        src.add("if result: engine.done = True")
+        src.end()
+        src.block("except Exception as error:")
+        src.add("failure = explain(error, tick)")
+        src.add("if failure is None: raise")
+        src.add("raise failure from error")
+        src.end()
+        src.add("return command")
+        src.needs.clear()  # the prologue's names are this function's own locals
+        kind = "traced tick" if self.traced else "tick"
+        function = src.build("tick", f"{GENERATED}{kind} {root.path}>", env)
+        return cast(Callable[[Mapping[str, Any]], dict[str, Any]], function)
 
     # ------------------------------------------------------------------- plans
     def _plan(self, plan: Plan, checked: bool) -> None:

@@ -7,7 +7,7 @@ import math
 from collections.abc import Callable, Mapping
 from enum import Enum
 from numbers import Integral, Real
-from typing import Any
+from typing import Any, NoReturn
 
 from taskhier.core.actions import Action, Concurrent, Invoke, Primitive
 from taskhier.core.errors import ExecutionError
@@ -78,8 +78,6 @@ class Engine:
         self.root = Instance(self, hierarchy, hierarchy.root, hierarchy.root.name, None)
         self._root_call = Invoke(hierarchy.root)
         self._by_path = {inst.path: inst for inst in self.root.walk()}
-        self.compiled = Engine.compiled_by_default if compiled is None else bool(compiled)
-        self._variants: Variants | None = compile_engine(self) if self.compiled else None
         self.tick_no = 0
         self.time = 0.0
         self.interruptions = 0
@@ -91,16 +89,17 @@ class Engine:
         self._finite = strict
         self.check_sensors = bool(check_sensors)
         self._listeners: tuple[tuple[object, Callable[[Engine], None]], ...] = ()
-        if check_sensors:
-            self._bind_tick()
+        self._fast_tick: Callable[[Mapping[str, Any]], dict[str, Any]] | None = None
+        """`tick` generated for this engine (compiled only): the same steps as the method."""
+        self.compiled = Engine.compiled_by_default if compiled is None else bool(compiled)
+        self._variants: Variants | None = compile_engine(self) if self.compiled else None
+        self._bind_tick()
 
     # ----------------------------------------------------------------- running
     def tick(self, sensors: Mapping[str, Any]) -> dict[str, Any]:
         """Run one primitive time step and return the joint command, keyed by effector."""
         if self.done:
-            raise ExecutionError(
-                f"the root module {self.root.path!r} has exited; call reset() to run again"
-            )
+            self._halted()
         self.tick_no += 1
         self.time = self.clock.tick()
         self.sensors = sensors
@@ -121,14 +120,24 @@ class Engine:
             raise failure from error
         return command
 
+    def _halted(self) -> NoReturn:
+        """Raise the error for a tick after the root has exited."""
+        raise ExecutionError(
+            f"the root module {self.root.path!r} has exited; call reset() to run again"
+        )
+
+    def _plain_tick(self, sensors: Mapping[str, Any]) -> dict[str, Any]:
+        fast = self._fast_tick
+        return Engine.tick(self, sensors) if fast is None else fast(sensors)
+
     def _checked_tick(self, sensors: Mapping[str, Any]) -> dict[str, Any]:
         self.validate_sensors(sensors)
-        return Engine.tick(self, sensors)
+        return self._plain_tick(sensors)
 
     def _listened_tick(self, sensors: Mapping[str, Any]) -> dict[str, Any]:
         if self.check_sensors:
             self.validate_sensors(sensors)
-        command = Engine.tick(self, sensors)
+        command = self._plain_tick(sensors)
         for _, listener in self._listeners:
             try:
                 listener(self)
@@ -142,11 +151,14 @@ class Engine:
 
     def _bind_tick(self) -> None:
         """Put the variant of `tick` this engine needs in front of the method (an instance
-        attribute): checking sensors and notifying listeners cost nothing when off."""
+        attribute): checking sensors and notifying listeners cost nothing when off, and a
+        compiled engine ticks with the function generated for it."""
         if self._listeners:
             self.tick = self._listened_tick  # type: ignore[method-assign]
         elif self.check_sensors:
             self.tick = self._checked_tick  # type: ignore[method-assign]
+        elif self._fast_tick is not None:
+            self.tick = self._fast_tick  # type: ignore[method-assign, assignment]
         elif "tick" in self.__dict__:
             del self.tick
 
