@@ -12,7 +12,7 @@ hidden fickle phase, so it is an upper bound for any policy on observations; the
 rainy-optimal policy, evaluated exactly on the fickle model, is an observation policy and
 so a lower bound for the best one.
 
-Usage: python benchmarks/taxi_stochastic.py [--seeds 10] [--steps 150000] [--json]
+Usage: python benchmarks/taxi_stochastic.py [--seeds 10] [--steps 300000] [--json]
 """
 
 from __future__ import annotations
@@ -69,9 +69,9 @@ def _spread(values: list[float]) -> dict[str, float | None]:
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--seeds", type=int, default=10)
-    parser.add_argument("--steps", type=int, default=150_000)
+    parser.add_argument("--steps", type=int, default=300_000)
     parser.add_argument("--repeats", type=int, default=5, help="episodes per start state")
-    parser.add_argument("--eval-every", type=int, default=5_000, help="steps between evaluations")
+    parser.add_argument("--eval-every", type=int, default=10_000, help="steps between evaluations")
     parser.add_argument("--workers", type=int, default=1)
     parser.add_argument(
         "--ray", metavar="ADDRESS", help="local, auto, HOST:PORT or ray://HOST:PORT"
