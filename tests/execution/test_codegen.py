@@ -243,6 +243,13 @@ def test_untraced_functions_do_not_trace_and_traced_ones_do() -> None:
     assert "append((inst" in generated_source(traced.instance("House").run)
 
 
+def test_a_tick_in_which_an_exit_holds_is_interpreted() -> None:
+    engine = Engine(build_house(), compiled=True)
+    source = generated_source(engine.instance("House/X").run)
+    assert "interpret()" in source and "exiting" not in source, "X only issues primitives"
+    assert "inst.exiting = False" in generated_source(engine.instance("House").run)
+
+
 def test_a_concurrent_action_of_primitives_stays_running_like_a_primitive() -> None:
     motors = Concurrent(Primitive("m1", 1), Primitive("m2", 2))
     engine = Engine(Hierarchy(Module("Legs", actions=(motors,))), trace=True)

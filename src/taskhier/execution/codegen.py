@@ -7,7 +7,8 @@ text, so each instance's tick is one Python function without loops over inputs, 
 branches for other modes or for tracing, with the policy call and the sensing inlined, and
 with the bodies of the children it runs inlined too where they are known (`Builder`). The
 cases a tick rarely meets (an action ending, re-deciding in the same tick, interruptions)
-stay in the shared methods (`Instance.settle`, `_switch`, `_finish`, `start`, `interrupt`).
+stay in the shared methods (`Instance.settle`, `_switch`, `start`, `interrupt`), and a tick in
+which an exit holds is interpreted (`Instance.interpret`).
 
 Each generated function is a closure over the objects it runs for (``inst`` and, for
 inlined code, ``i0_inst`` …), and its factory's globals map its line numbers to the
@@ -30,7 +31,7 @@ from taskhier.execution.compile import (
     sense_lines,
 )
 from taskhier.execution.failures import explain
-from taskhier.execution.instance import ACTIVE, EXITED, STARTED
+from taskhier.execution.instance import ACTIVE, STARTED
 from taskhier.execution.plans import (
     ConcurrentPlan,
     InvokePlan,
@@ -426,11 +427,9 @@ class Builder:
             "plans": inst.plans,
             "plans_get": inst.plans.get,
             "switch": inst._switch,
-            "finish": inst._finish,
             "settle": inst.settle,
             "resettle": resettle,
             "ACTIVE": ACTIVE,
-            "EXITED": EXITED,
         }
         src = Source("def run():")
         src.need("tick")
@@ -507,10 +506,14 @@ class Builder:
         may_exit: bool,
         free: str,
     ) -> None:
-        """Exits, the decision (per mode and period), then the step of the chosen plan."""
-        traced = self.traced
+        """Exits, the decision (per mode and period), then the step of the chosen plan.
+
+        A tick in which an exit holds is left to `Instance.interpret` (it meets one at most
+        once per invocation), so the code generated is that of a tick without an exit: a
+        module whose actions all last one tick is never exiting there."""
         src.add("plan = inst.running")
         if may_exit:
+            env["interpret"] = inst.interpret
             src.add("found = inst.exit_found")
             if free == "True":
                 src.block("if found is not None:")
@@ -521,75 +524,48 @@ class Builder:
                     "or plan.action is found.action):"
                 )
                 free = "free"
-            src.add("act = found.action")
-            src.block("if act is None:")
-            if traced:
-                src.add("append((inst, state, inst.block, None, EXITED))")
-            src.add("finish()")
-            src.add("chosen = None")
+            src.add("result = interpret()")
             src.end()
             src.block("else:")
-            src.add("chosen = plans[act]")
-            src.add("inst.exiting = True")
-            src.end()
-            src.end()
-            src.block("else:" if free == "True" else f"elif {free}:")
-        elif free != "True":
+        exiting = may_exit and not instant  # an exit's action may still be running
+        if free != "True":
             src.block(f"if {free}:")
         _decide_lines(src, env, inst, only)
         if inst.module.period > 1:
             src.add("inst.decided = tick")
-        if may_exit:
+        if exiting:
             src.add("if chosen is not plan: inst.exiting = False")
-        if may_exit or free != "True":
-            src.end()
-            if free != "True":
-                src.block("else:")
-                src.add("chosen = plan")
-                src.end()
-        if may_exit:
-            src.block("if chosen is None:")
-            src.add("result = 2")
+        if free != "True":
             src.end()
             src.block("else:")
+            src.add("chosen = plan")
+            src.end()
         if instant:
-            self._instant(src, env, inst, only, may_exit)
+            self._instant(src, env, inst, only)
         else:
-            self._step(src, env, inst, only, may_exit)
+            self._step(src, env, inst, only, exiting)
         if may_exit:
             src.end()
 
-    def _instant(
-        self, src: Source, env: dict[str, Any], inst: Instance, only: Plan | None, may_exit: bool
-    ) -> None:
+    def _instant(self, src: Source, env: dict[str, Any], inst: Instance, only: Plan | None) -> None:
         """A module that only ever issues one-tick actions: nothing to start or stop."""
-        traced = self.traced
         src.add("if chosen is not plan: inst.running = chosen")
         self._dispatch(src, env, inst, only, "_")
-        if may_exit:
-            src.block("if inst.exiting:")
-            if traced:
-                src.add("append((inst, state, inst.block, chosen.action, EXITED))")
-            src.add("finish()")
-            src.add("result = 1")
-            src.end()
-            src.block("else:")
-        if traced:
+        if self.traced:
             src.add("append((inst, state, inst.block, chosen.action, inst.started))")
         src.add("result = 0")
-        if may_exit:
-            src.end()
 
     def _step(
-        self, src: Source, env: dict[str, Any], inst: Instance, only: Plan | None, may_exit: bool
+        self, src: Source, env: dict[str, Any], inst: Instance, only: Plan | None, exiting: bool
     ) -> None:
-        """Switch to the chosen plan, step it, and leave the rarer endings to `settle`."""
+        """Switch to the chosen plan, step it, and leave the rarer endings to `settle`
+        (`exiting`: whether an exit's action may be running)."""
         if self.traced:  # this record goes before those of the subtree
             src.add("append((inst, state, inst.block, chosen.action, inst.started))")
         src.add("if chosen is not plan: switch(chosen)")
         self._dispatch(src, env, inst, only, "outcome")
         fast = "outcome == 0 or (outcome == 1 and chosen.instant"
-        fast += " and not inst.exiting)" if may_exit else ")"
+        fast += " and not inst.exiting)" if exiting else ")"
         src.block(f"if {fast}:")
         src.add("result = 0")
         src.end()
