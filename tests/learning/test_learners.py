@@ -1,10 +1,14 @@
 """Learners on tiny domains whose answers are known exactly (3-state chain, 2-room corridor)."""
 
+from collections.abc import Callable
+from typing import Any
+
 import pytest
 
 from taskhier import Engine, ExecutionError, Exit, Invoke, Module
 from taskhier.domains.corridor import corridor_problem, optimal_return
 from taskhier.domains.fourroom.learning import fourroom_problem, hierarchy_mean_return
+from taskhier.domains.taxi import taxi_problem
 from taskhier.domains.twoagent import exact_value, twoagent_problem
 from taskhier.learning import (
     Boltzmann,
@@ -16,7 +20,11 @@ from taskhier.learning import (
     evaluate,
 )
 from taskhier.learning import train as train_seed
-from taskhier.learning.graph import Context
+from taskhier.learning.checkpoint import digest, learner_state
+from taskhier.learning.graph import Call, Context
+from taskhier.learning.problem import Problem
+from taskhier.learning.rates import Rate
+from taskhier.learning.runner import Slot
 from taskhier.learning.tables import LOOPING
 
 
@@ -171,3 +179,63 @@ def test_a_concurrent_action_over_abstract_children_learns_the_exact_joint_value
         assert joint == pytest.approx(exact_value(4, 3, a, b), abs=1e-6), (a, b)
     assert evaluate(problem).mean == pytest.approx(problem.optimum)
     assert {"C[WalkA]", "C[WalkB]", "V[WalkA]"} <= set(learner.stored_values())
+
+
+@pytest.mark.parametrize(
+    "make",
+    [
+        lambda: taxi_problem("dry"),
+        lambda: taxi_problem("rainy-fickle"),
+        lambda: fourroom_problem("concurrent", "all"),
+        lambda: fourroom_problem("concurrent", "continue"),
+        lambda: fourroom_problem("sequential"),
+    ],
+    ids=["taxi-dry", "taxi-rainy-fickle", "fourroom-all", "fourroom-continue", "sequential"],
+)
+def test_the_inline_leaf_step_and_patched_values_learn_what_the_generic_path_does(
+    make: Callable[[], Problem],
+) -> None:
+    """`_decide_leaf` and `_repatch` only save work: a learner without them (every decision
+    through `settle`, kept values recomputed after every update) learns the same, bit for
+    bit (returns, tables, visits, self-loops, generators)."""
+    fast, slow = (HierarchicalLearner(make(), rate=Rate(1.0, "visits", 10), seed=3) for _ in "ab")
+    taken = {"leaf": 0, "patch": 0}
+    leaf, patch = fast._decide_leaf, fast._repatch
+
+    def counted_leaf(slot: Slot, state: Any) -> Any:
+        taken["leaf"] += 1
+        return leaf(slot, state)
+
+    def counted_patch(call: Call, updated: set[Any], state: Any) -> None:
+        taken["patch"] += 1
+        patch(call, updated, state)
+
+    def recompute(call: Call, updated: set[Any], state: Any) -> None:
+        call.values_version = -1
+
+    fast._decide_leaf = counted_leaf  # type: ignore[method-assign]
+    fast._repatch = counted_patch  # type: ignore[method-assign]
+    slow._repatch = recompute  # type: ignore[method-assign]
+    for node in slow.nodes.values():
+        node.store.quick = False
+    returns = [[learner.run_episode() for _ in range(150)] for learner in (fast, slow)]
+    assert returns[0] == returns[1]
+    assert digest(learner_state(fast)) == digest(learner_state(slow))
+    assert taken["patch"] > 0
+    if fast.problem.name.startswith("taxi"):
+        assert taken["leaf"] > 0
+
+
+class _Picking(EpsilonGreedy):
+    """ε-greedy through its own `pick`, as flat Q takes any exploration but ε-greedy."""
+
+
+@pytest.mark.parametrize("variant", ["dry", "rainy-fickle"])
+def test_flat_q_inline_epsilon_greedy_learns_what_its_pick_does(variant: str) -> None:
+    inline, picking = (
+        FlatQLearner(taxi_problem(variant), rate=Rate(1.0, "visits", 10), exploration=e, seed=2)
+        for e in (EpsilonGreedy(0.1), _Picking(0.1))
+    )
+    returns = [[learner.run_episode() for _ in range(150)] for learner in (inline, picking)]
+    assert returns[0] == returns[1]
+    assert digest(learner_state(inline)) == digest(learner_state(picking))

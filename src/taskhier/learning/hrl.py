@@ -728,19 +728,44 @@ class HierarchicalLearner(EngineLearner):
         table = store.completion
         inner = store.internal
         changed = inner is not None and not inner
+        # (internal values read C until C~ has an entry: its first one changes them all)
+        patchable = not changed and not ended and not node.simple
         if self.all_states and len(seq) > 1:
+            rows, pos, update = call.keys, ref.pos, table.update
+            updated = set()
             for n, state in enumerate(reversed(seq), 1):
-                key = self._keys(call, ref, state)[0]
-                changed |= table.update(key, gamma**n * external)
+                row = rows.get(state)
+                keys = None if row is None else row[pos]
+                key = (self._keys(call, ref, state) if keys is None else keys)[0]
+                updated.add(key)
+                changed |= update(key, gamma**n * external)
                 if inner is not None:
                     changed |= inner.update(key, gamma**n * internal)
         else:
+            updated = {first}
             n = len(seq) if self.all_states else steps
             changed |= table.update(first, gamma**n * external)
             if inner is not None:
                 changed |= inner.update(first, gamma**n * internal)
         if changed:
+            kept_now = (
+                patchable and call.values_view == self.view and call.values_version == node.version
+            )
             self._changed(node)
+            if kept_now:
+                self._repatch(call, updated, after)
+
+    def _repatch(self, call: Call, updated: set[Any], state: Any) -> None:
+        """After an update of a module's own entries `updated`, read again only the kept
+        values (computed before it, in this view) that read one of them; the others read
+        entries and child values that did not change, so they are the same bit for bit."""
+        refs = call.values_of
+        assert refs is not None
+        values = call.values
+        for i, ref in enumerate(refs):
+            if self._keys(call, ref, state)[0] in updated:
+                values[i] = self._qvalue(call, ref, state, True)
+        call.values_version = call.node.version
 
     # ----------------------------------------------------------------- reporting
     def stored_values(self) -> dict[str, int]:
