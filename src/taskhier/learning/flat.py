@@ -13,12 +13,18 @@ import numpy as np
 
 from taskhier.core.hierarchy import Hierarchy
 from taskhier.execution.instance import Instance
-from taskhier.learning.exploration import EpsilonGreedy, Exploration, greedy_index
+from taskhier.learning.exploration import EpsilonGreedy, Exploration, greedy_index, untried_index
 from taskhier.learning.graph import ActionRef, Context, compile_graph, is_learned
 from taskhier.learning.problem import Problem
-from taskhier.learning.rates import Rate
+from taskhier.learning.rates import TABLED, Rate
 from taskhier.learning.runner import Deciding, build_engine
-from taskhier.learning.tables import LOOPING, RowTable, ValueTable, known, stays_a_loop
+from taskhier.learning.tables import (
+    LOOPING,
+    UNTRIED_LIMIT,
+    RowTable,
+    ValueTable,
+    stays_a_loop,
+)
 
 
 class FlatQLearner:
@@ -54,6 +60,7 @@ class FlatQLearner:
                 "actions"
             )
         self.table = RowTable("Q[flat]", [a.name for a in self.actions], rate=rate)
+        self.commands = [a.action for a in self.actions]
         self.engine = build_engine(hierarchy, {problem.flat: Deciding(self.decide)})
         self.env = problem.make_env()
         self.env_seed = seed
@@ -70,7 +77,11 @@ class FlatQLearner:
             policy.bind(self, self.node)  # type: ignore[union-attr]
 
     def decide(self, inst: Instance) -> Any:
-        """Learn from the last step, then pick the next action in the instance's state."""
+        """Learn from the last step, then pick the next action in the instance's state.
+
+        The update (`RowTable.learn`) and ε-greedy's pick (`EpsilonGreedy.pick`) are
+        written out here, on the path of every step: the same arithmetic and the same
+        draws in the same order."""
         state = inst.state
         table = self.table
         found = table.rows.get(state)
@@ -80,24 +91,40 @@ class FlatQLearner:
         if last is None:
             ranked = masked.get(state, values)
         else:
-            was_values, was_visits, was_index, before = last
-            if self.loops.get((before, was_index)) is not False:
-                self._note_loop(was_index, state)
+            was_values, was_visits, i, before = last
+            if self.loops.get((before, i)) is not False:
+                self._note_loop(i, state)
             ranked = masked.get(state, values)
-            target = self._reward + self.gamma * known(max(ranked))
-            table.learn(was_values, was_visits, was_index, target)
+            top = max(ranked)
+            target = self._reward + self.gamma * (0.0 if top <= UNTRIED_LIMIT else top)
+            n = was_visits[i] = was_visits[i] + 1
+            if n == 1:
+                table.written += 1
+                was_values[i] = target
+            else:
+                rate = table.rates[n] if n < TABLED else table.rate(n)
+                was_values[i] += rate * (target - was_values[i])
             self._last = None
+        exploration = self.exploration
         if self._flushing:
             index = greedy_index(ranked)
+        elif type(exploration) is EpsilonGreedy:
+            rng = self.rng
+            if rng.random() < exploration.epsilon:
+                index = int(rng.integers(len(ranked)))
+            else:
+                untried = untried_index(ranked) if min(ranked) <= UNTRIED_LIMIT else None
+                index = ranked.index(max(ranked)) if untried is None else untried
+            self._last = (values, visits, index, state)
         else:
-            index = self.exploration.pick("flat", ranked, self.rng)
+            index = exploration.pick("flat", ranked, self.rng)
             self._last = (values, visits, index, state)
         if last is not None:  # `_unmask`, inline on the hot path
             stale = masked.get(last[3])
             if stale is not None and not self.loops.get((last[3], last[2])):
                 stale[last[2]] = last[0][last[2]]
         self._before = state
-        return self.actions[index].action
+        return self.commands[index]
 
     def _ranked(self, state: Any, values: list[float]) -> list[float]:
         """The state's values with its known self-loops ranked last (`tables.LOOPING`)."""
@@ -166,14 +193,14 @@ class FlatQLearner:
         engine.reset()
         self._last = None
         sensors = problem.sensors(obs)
-        encode, tick, step = problem.encode, engine.tick, env.step
+        encode, tick, step, sense = problem.encode, engine.tick, env.step, problem.sensors
         total, start = 0.0, self.steps
         while True:
             obs, reward, terminated, truncated, _ = step(encode(tick(sensors)))
             self.steps += 1
-            self._reward = float(reward)
-            total += self._reward
-            sensors = problem.sensors(obs)
+            self._reward = reward = float(reward)
+            total += reward
+            sensors = sense(obs)
             if (
                 terminated
                 or truncated
