@@ -325,6 +325,16 @@ def test_a_chain_is_one_generated_function() -> None:
     assert re.search(r"= f\d+\(\)", source) is None, "no child's function is called"
 
 
+def test_outcomes_known_when_generating_are_not_tested() -> None:
+    leg = Module("Leg", inputs=("t",), actions=(Primitive("knee", lambda s: s),))
+    walk = Module("Walk", actions=(Invoke(leg),))
+    body = Module("Body", actions=(Invoke(walk),))
+    engine = Engine(Hierarchy(body, sensors=["t"]), compiled=True)
+    source = generated_source(engine.tick)
+    assert "command['knee']" in source and "outcome" not in source and "done" in source
+    assert engine.tick({"t": 2}) == {"knee": 2} and engine.instance("Body/Walk/Leg").state == 2
+
+
 def head_with_a_period() -> Hierarchy:
     track = Concurrent(Primitive("yaw", lambda s: s), Primitive("pitch", 1), name="track")
     sweep = Concurrent(Primitive("yaw", lambda s: -s), Primitive("pitch", 0), name="sweep")

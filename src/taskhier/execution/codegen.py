@@ -242,16 +242,22 @@ class Builder:
         function: Callable[[], int],
         out: str,
         longest: int = INLINE_LINES,
-    ) -> None:
+    ) -> int | None:
         """Lines that set `out` to what `function()` returns: its body inlined when known
-        and short enough (`longest` lines), else a call."""
+        and short enough (`longest` lines), else a call. An inlined body whose result is
+        always one number leaves `out` unset and returns that number (None otherwise)."""
         if self._fits(key, src, longest):
             body, mine = self.bodies[key]
-            body.inline(src, env, mine, out)
-            return
+            value = body.constant()
+            size = len(src.lines)
+            body.inline(src, env, mine, out, constant=value is not None)
+            if len(src.lines) == size:
+                src.add("pass")
+            return value
         name = f"f{len(env)}"
         env[name] = function
         src.add(f"{out} = {name}()")
+        return None
 
     def _call_of(self, inst: Instance) -> Invoke | None:
         """The one invocation that can start the instance, if there is only one."""
@@ -308,8 +314,11 @@ class Builder:
             src.add("append = trace.append")
         src.block("try:")
         src.add("if not root.active: root.start(root_call)")
-        self._call(src, env, root, root.run, "result", HOST_LINES)  # called by nothing else
-        src.add("if result: engine.done = True")
+        value = self._call(src, env, root, root.run, "result", HOST_LINES)  # its only caller
+        if value is None:
+            src.add("if result: engine.done = True")
+        elif value:
+            src.add("engine.done = True")
         src.end()
         src.block("except Exception as error:")
         src.add("failure = explain(error, tick)")
@@ -359,12 +368,11 @@ class Builder:
         _write_lines(src, env, _leaves(plan), checked, "inst.state")
         outcomes = []
         for index, kid in enumerate(plan.kids):
-            self._call(src, env, kid, kid.run, f"o{index}")
-            outcomes.append(f"o{index}")
-        if outcomes:
-            src.add(
-                f"result = end(plan, ({', '.join(outcomes)},)) if {' or '.join(outcomes)} else 0"
-            )
+            value = self._call(src, env, kid, kid.run, f"o{index}")
+            outcomes.append(f"o{index}" if value is None else str(value))
+        ended = [o for o in outcomes if o != "0"]
+        if ended:
+            src.add(f"result = end(plan, ({', '.join(outcomes)},)) if {' or '.join(ended)} else 0")
         else:
             src.add("result = 0")
         src.add("return result")
@@ -484,7 +492,12 @@ class Builder:
         if self.traced:  # this record goes before those of the subtree
             src.add(f"append({record})")
         src.add("if inst.running is not only: switch(only)")
-        self._call(src, env, only, only.go, "outcome")
+        value = self._call(src, env, only, only.go, "outcome")
+        if value == 0 or (value == 1 and only.instant):
+            src.add("result = 0")
+            return
+        if value is not None:
+            src.add(f"outcome = {value}")
         src.block("if outcome < 2:" if only.instant else "if outcome == 0:")
         src.add("result = 0")
         src.end()
@@ -563,25 +576,45 @@ class Builder:
         if self.traced:  # this record goes before those of the subtree
             src.add("append((inst, state, inst.block, chosen.action, inst.started))")
         src.add("if chosen is not plan: switch(chosen)")
-        self._dispatch(src, env, inst, only, "outcome")
-        fast = "outcome == 0 or (outcome == 1 and chosen.instant"
-        fast += " and not inst.exiting)" if exiting else ")"
-        src.block(f"if {fast}:")
-        src.add("result = 0")
-        src.end()
-        src.block("else:")
-        if self.traced:
-            src.add("result = resettle(inst, chosen, outcome)")
-        else:
-            src.add("result = settle(chosen, outcome, -1, ACTIVE)")
-        src.end()
+
+        def after(value: int | None) -> None:
+            if value == 0:  # the usual outcome, known when the step is generated
+                src.add("result = 0")
+                return
+            if value is not None:
+                src.add(f"outcome = {value}")
+            fast = "outcome == 0 or (outcome == 1 and chosen.instant"
+            fast += " and not inst.exiting)" if exiting else ")"
+            src.block(f"if {fast}:")
+            src.add("result = 0")
+            src.end()
+            src.block("else:")
+            if self.traced:
+                src.add("result = resettle(inst, chosen, outcome)")
+            else:
+                src.add("result = settle(chosen, outcome, -1, ACTIVE)")
+            src.end()
+
+        self._dispatch(src, env, inst, only, "outcome", after)
 
     def _dispatch(
-        self, src: Source, env: dict[str, Any], inst: Instance, only: Plan | None, out: str
+        self,
+        src: Source,
+        env: dict[str, Any],
+        inst: Instance,
+        only: Plan | None,
+        out: str,
+        after: Callable[[int | None], None] | None = None,
     ) -> None:
         """``out = chosen.go()``, with the body of each plan the module may choose inlined
-        behind an identity test (a goal's plan, made later, is called)."""
-        plans = [only] if only is not None else list(inst.plans.values())
+        behind an identity test (a goal's plan, made later, is called); `after(value)`
+        adds the lines that follow in each branch, `value` being the outcome when it is
+        known there. The module's own actions are tested first (the policy chooses them)."""
+        if only is not None:
+            plans = [only]
+        else:
+            mine = [inst.plans[a] for a in inst.module.actions if a in inst.plans]
+            plans = list(dict.fromkeys([*mine, *inst.plans.values()]))
         opened = False
         for plan in plans:
             if not self._fits(plan, src):
@@ -589,15 +622,18 @@ class Builder:
             key = f"q{len(env)}"
             env[key] = plan
             src.block(f"{'elif' if opened else 'if'} chosen is {key}:")
-            self._call(src, env, plan, plan.go, out)
+            value = self._call(src, env, plan, plan.go, out)
+            if after is not None:
+                after(value)
             src.end()
             opened = True
         if opened:
             src.block("else:")
-            src.add(f"{out} = chosen.go()")
+        src.add(f"{out} = chosen.go()")
+        if after is not None:
+            after(None)
+        if opened:
             src.end()
-        else:
-            src.add(f"{out} = chosen.go()")
 
 
 def resettle(inst: Instance, chosen: Plan, outcome: int) -> int:

@@ -93,9 +93,32 @@ class Source:
         self.locals = frozenset(function.__code__.co_varnames)
         return function
 
-    def inline(self, host: Source, env: dict[str, Any], mine: dict[str, Any], out: str) -> None:
+    def constant(self) -> int | None:
+        """The function's result when it is always one number: its only assignment to
+        ``result`` is the top-level line before the final ``return result``."""
+        lines = self.lines
+        if len(lines) < 2 or lines[-1][:2] != (1, "return result"):
+            return None
+        depth, text, _ = lines[-2]
+        found = _CONSTANT.fullmatch(text)
+        if depth != 1 or found is None:
+            return None
+        if sum(1 for _, t, _ in lines if _ASSIGNS.search(t)) != 1:
+            return None
+        return int(found.group(1))
+
+    def inline(
+        self,
+        host: Source,
+        env: dict[str, Any],
+        mine: dict[str, Any],
+        out: str,
+        *,
+        constant: bool = False,
+    ) -> None:
         """Add this function's body to `host` at its current depth, with its environment
-        `mine` merged into the host's `env` under fresh names, and its result in `out`.
+        `mine` merged into the host's `env` under fresh names, and its result in `out`
+        (with `constant`, the result is `constant()` and the line setting it is left out).
 
         The body's only ``return`` must be a last ``return result`` (the generators here
         write them so), or it has none; names in `SHARED` are shared with the host."""
@@ -111,7 +134,11 @@ class Source:
             else:
                 env[renames.get(key, key)] = value
         table = tuple(sorted(renames.items()))
-        host.lines.extend(_inlined(tuple(self.lines), table, host.depth))
+        lines = tuple(self.lines)
+        if constant:
+            assert self.constant() is not None
+            lines = lines[:-2] + lines[-1:]
+        host.lines.extend(_inlined(lines, table, host.depth))
 
 
 @functools.lru_cache(maxsize=4096)
@@ -138,6 +165,9 @@ def _moved(stage: Stage | None, renames: dict[str, str]) -> Stage | None:
     return None if stage is None else (renames.get(stage[0], stage[0]), stage[1])
 
 
+#: A line giving a generated function a constant result, and any line that sets it.
+_CONSTANT = re.compile(r"result = (\d+)")
+_ASSIGNS = re.compile(r"\bresult = ")
 #: A string literal (as `repr` writes them), or a name that is not an attribute.
 _TOKEN = re.compile(r"""('(?:[^'\\]|\\.)*'|"(?:[^"\\]|\\.)*")|(?<![\w.])([A-Za-z_]\w*)""")
 
