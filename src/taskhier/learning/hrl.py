@@ -302,13 +302,15 @@ class HierarchicalLearner(EngineLearner):
 
     def _value(self, call: Call) -> float:
         """V(i, s): the best external value of the call's options, cached per view and
-        version (a value is recomputed only after a table below the node changed)."""
+        version (a value is recomputed only after a table below the node changed). Without
+        pseudo-rewards the external values are the internal ones, so they are read through
+        (and kept by) `_internal_values`, where the module's own decision finds them."""
         node = call.node
         if call.value_view == self.view and call.value_version == node.version:
             return call.value
         state = self._state(node)
         refs = self._options(call, state)
-        if node.simple and (self.smdp or not node.store.internal):
+        if self.smdp or not node.store.internal:
             best = max(self._internal_values(call, refs, state))
         elif node.simple:
             best = max(self._leaf_values(call, refs, state, False))
