@@ -132,7 +132,8 @@ class Call:
     """A node under one invocation context, with the caches of its values: each keyed by a
     view (one set of sensor values) and the node's version, so that a value is computed once
     per view and recomputed only after a table below it changed. `keys` and `rows` keep
-    its value keys per state, `options` and `eligible` its choices per view."""
+    its value keys per state, `options` and `eligible` its choices per view, `exit` the
+    exit that holds in the view."""
 
     node: Node
     context: Context
@@ -149,6 +150,8 @@ class Call:
     options: list[ActionRef] = field(default_factory=list)
     eligible_view: int = -1
     eligible: list[ActionRef] = field(default_factory=list)
+    exit_view: int = -1
+    exit: Exit | None = None
 
 
 def state_function(hierarchy: Hierarchy, module: Module) -> StateFunction:

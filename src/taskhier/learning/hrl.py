@@ -26,6 +26,7 @@ from typing import Any
 
 from taskhier.core.actions import Concurrent, Invoke, Null, Scheme
 from taskhier.core.errors import ExecutionError
+from taskhier.core.exits import Exit
 from taskhier.execution.instance import Instance
 from taskhier.learning.exploration import EpsilonGreedy, Exploration, greedy_index
 from taskhier.learning.graph import ActionRef, Call, Context, Node, compile_graph, is_learned
@@ -339,7 +340,7 @@ class HierarchicalLearner(EngineLearner):
         if call.options_view == self.view:
             return call.options
         node = call.node
-        ex = node.exit_in(call.context, state)
+        ex = self._exit(call, state)
         if ex is not None and ex.action is not None:
             options = [node.by_action[ex.action]]
         elif not node.learned:
@@ -381,10 +382,19 @@ class HierarchicalLearner(EngineLearner):
         """Whether invoking the call now would end it at once: its termination holds with no
         exit action, or, for a child invoked `alone` (not in a ⊗), with a null one, which
         would only spend a tick doing nothing and come back to the same decision."""
-        ex = call.node.exit_in(call.context, self._state(call.node))
+        ex = self._exit(call, self._state(call.node))
         if ex is None:
             return False
         return ex.action is None or (alone and isinstance(ex.action, Null))
+
+    def _exit(self, call: Call, state: Any) -> Exit | None:
+        """The exit that holds for the call in the current view (its state there), tested
+        once per view: a parent weighing its children and the child itself both ask."""
+        if call.exit_view == self.view:
+            return call.exit
+        ex = call.node.exit_in(call.context, state)
+        call.exit_view, call.exit = self.view, ex
+        return ex
 
     # ----------------------------------------------------------------- public values
     def _at(self, node: Node, ctx: Context, sensors: Mapping[str, Any]) -> Call:
