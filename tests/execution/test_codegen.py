@@ -325,6 +325,33 @@ def test_a_chain_is_one_generated_function() -> None:
     assert re.search(r"= f\d+\(\)", source) is None, "no child's function is called"
 
 
+def read_before_started() -> Hierarchy:
+    """A child with value and predicate exits that its parent reads as an input, so it is
+    sensed (and its exits tested) before it first starts and after it has ended."""
+    child = Module(
+        "Child",
+        inputs=("t",),
+        observe=lambda t: t % 7,
+        actions=(Primitive("c", lambda s: s, name="c=s"),),
+        exits=(Exit(3), Exit(lambda s: s > 5, Primitive("c", -1, name="last"))),
+    )
+    go = Invoke(child)
+    root = Module(
+        "Root",
+        inputs=(child, "mode"),
+        actions=(go, NULL),
+        policy=lambda s: NULL if s[1] == 0 else go,
+    )
+    return Hierarchy(root, sensors=["t", "mode"])
+
+
+@pytest.mark.parametrize("mode", ["polling", "hierarchical"])
+def test_exits_tested_without_a_loop_agree_before_and_after_starts(mode: str) -> None:
+    agree(read_before_started, noisy(3, 80, mode=[0, 1, 1, 2]), mode=mode)
+    source = generated_source(Engine(read_before_started(), compiled=True).root.run)
+    assert "for ex in" not in source and "_w0 == i0_state" in source
+
+
 def test_outcomes_known_when_generating_are_not_tested() -> None:
     leg = Module("Leg", inputs=("t",), actions=(Primitive("knee", lambda s: s),))
     walk = Module("Walk", actions=(Invoke(leg),))

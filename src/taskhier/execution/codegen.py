@@ -116,6 +116,10 @@ class Facts:
                 found.append(call.goal.action)
         return found
 
+    def goals(self, inst: Instance) -> bool:
+        """Whether an invocation that may start the instance has a goal."""
+        return any(c.goal is not None for c in self.calls[inst])
+
     def may_exit(self, inst: Instance) -> bool:
         """Whether any exit can hold for the instance (its module's or a goal)."""
         return bool(inst.module.exits) or any(c.goal is not None for c in self.calls[inst])
@@ -272,7 +276,10 @@ class Builder:
             mine: dict[str, Any] = {"inst": inst, "engine": self.engine}
             may_exit = self.facts.may_exit(inst)
             call = self._call_of(inst)
-            sense_lines(body, mine, inst, may_exit=may_exit, call=call, sense=self._sense)
+            goals = self.facts.goals(inst)
+            sense_lines(
+                body, mine, inst, may_exit=may_exit, call=call, sense=self._sense, goals=goals
+            )
             body.build("sense", f"{GENERATED}sense {inst.path}>", mine)
             found = self.senses[inst] = (body, mine)
         found[0].inline(src, env, found[1], "_")
@@ -449,7 +456,10 @@ class Builder:
         if simple and instant:
             needs_state = needs_state or any(leaf.dynamic for leaf in _leaves(only))  # type: ignore[arg-type]
         src.block("if inst.sensed != tick:")
-        sense_lines(src, env, inst, may_exit=may_exit, call=self._call_of(inst), sense=self._sense)
+        call = self._call_of(inst)
+        goals = facts.goals(inst)
+        sense = self._sense
+        sense_lines(src, env, inst, may_exit=may_exit, call=call, sense=sense, goals=goals)
         src.end()
         if needs_state:
             src.block("else:")

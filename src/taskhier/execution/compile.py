@@ -19,6 +19,7 @@ from taskhier.core.hierarchy import ARGUMENT
 
 if TYPE_CHECKING:
     from taskhier.core.actions import Invoke
+    from taskhier.core.exits import Exit
     from taskhier.execution.instance import Instance
 
 #: How the file name of every generated function starts (`failures` looks for it).
@@ -213,12 +214,15 @@ def sense_lines(
     may_exit: bool,
     call: Invoke | None = None,
     sense: Callable[[Source, dict[str, Any], Instance], None] | None = None,
+    goals: bool = True,
 ) -> None:
     """The lines that sense `inst` in tick ``tick``: read its inputs into locals, call observe
     and partition once, store state and block, and find the exit that holds (only when
     `may_exit`: otherwise none can). `call`, when it is the only invocation that can start
     the instance, lets its arguments be read without `read_argument`; `sense(src, env,
-    source)`, when given, writes the sensing of an input instance in place of its call."""
+    source)`, when given, writes the sensing of an input instance in place of its call;
+    without `goals` (no invocation of the instance has a goal) its exits are the module's
+    once it has started, and are tested one by one without a loop."""
     sensors = [
         inst.prefix + s for s in inst.sources if isinstance(s, str) and not s.startswith(ARGUMENT)
     ]
@@ -230,10 +234,16 @@ def sense_lines(
     if sensors:
         src.need("sensors")
     values = []
+    plain = [isinstance(s, str) and not s.startswith(ARGUMENT) for s in inst.sources]
+    # sensors read after every other input are read in the line that uses them (reading
+    # a sensor does nothing else, so no other input's error can come first)
+    direct = len(plain) - next((i for i, p in enumerate(reversed(plain)) if not p), len(plain))
     for index, source in enumerate(inst.sources):
         name = f"v{index}"
         values.append(name)
-        if isinstance(source, str) and source.startswith(ARGUMENT):
+        if index >= direct and (inst.observe is not None or len(inst.sources) > 1):
+            values[-1] = f"sensors[{inst.prefix + str(source)!r}]"
+        elif isinstance(source, str) and source.startswith(ARGUMENT):
             env["argument"] = read_argument
             _argument_lines(src, env, inst, name, source[1:], call)
         elif isinstance(source, str) and len(inst.sources) == 1 and inst.observe is None:
@@ -254,7 +264,9 @@ def sense_lines(
         src.add("state = None")  # as are inst.state and inst.block, always
     else:
         _state_lines(src, env, inst, values)
-    if may_exit:
+    if may_exit and not goals:
+        _exit_lines(src, env, inst.module.exits)
+    elif may_exit:
         src.block("for ex in inst.exits:")
         src.add("if ex.test(state):", "exit")
         src.depth += 1
@@ -283,17 +295,56 @@ def _state_lines(src: Source, env: dict[str, Any], inst: Instance, values: list[
         elif len(values) == 1:
             src.add(f"state = {values[0]}")
         else:
-            src.add(f"state = ({', '.join(values)},)")
+            _call_lines(src, "state = (", values, ",)", None)
     else:
         env["observe"] = inst.observe
-        args = ", ".join(["inst.memory", *values] if inst.uses_memory else values)
-        src.add(f"state = observe({args})", "observe")
+        _call_lines(
+            src, "state = observe(", ["inst.memory", *values] if inst.uses_memory else values, ")"
+        )
     if inst.partition is None:
         src.add("inst.state = inst.block = state")
     else:
         src.add("inst.state = state")
         env["partition"] = inst.partition
         src.add("inst.block = partition(state)", "partition")
+
+
+def _exit_lines(src: Source, env: dict[str, Any], exits: tuple[Exit, ...]) -> None:
+    """The test of fixed exits, as the loop over ``inst.exits`` makes it (which is empty
+    until the instance first starts): a value's exit compares ``when == state``, as its
+    `test` does, and a predicate's is called."""
+    src.block("if inst.exits:")
+    for index, ex in enumerate(exits):
+        word = "elif" if index else "if"
+        if callable(ex.when):
+            env[f"x{index}"] = ex.test
+            src.block(f"{word} x{index}(state):")
+        else:
+            env[f"w{index}"] = ex.when
+            src.block(f"{word} w{index} == state:")
+        src.lines[-1] = (*src.lines[-1][:2], ("inst", "exit"))
+        env[f"e{index}"] = ex
+        src.add(f"inst.exit_found = e{index}")
+        src.end()
+    src.add("else: inst.exit_found = None")
+    src.end()
+    src.add("else: inst.exit_found = None")
+
+
+def _call_lines(
+    src: Source, head: str, values: list[str], tail: str, stage: str | None = "observe"
+) -> None:
+    """``head`` the values ``tail``, one value a line when a value reads a sensor: a line
+    number then tells a sensor mapping's failure from the call's (`failures.locate`)."""
+    if not any(v.startswith("sensors[") for v in values):
+        src.add(f"{head}{', '.join(values)}{tail}", stage)
+        return
+    src.add(head, stage)
+    src.depth += 1
+    for index, value in enumerate(values):
+        end = tail if index == len(values) - 1 else ","
+        src.add(value + end, "sensors" if value.startswith("sensors[") else None)
+    src.depth -= 1
 
 
 def _argument_lines(
