@@ -250,6 +250,14 @@ def test_a_tick_in_which_an_exit_holds_is_interpreted() -> None:
     assert "inst.exiting = False" in generated_source(engine.instance("House").run)
 
 
+def test_an_all_scheme_senses_and_tests_each_child_once() -> None:
+    source = generated_source(Engine(build_house(), compiled=True).instance("House").run)
+    rooms = 4  # one ALL ⊗ a room, inlined
+    assert source.count("_k0.sensed != tick") == rooms, "not again before running X"
+    assert source.count("_i0_inst.sensed != tick") == 0, "X's run is entered sensed"
+    assert source.count("_i0_inst.exit_found") == 0, "with no exit holding"
+
+
 def test_a_concurrent_action_of_primitives_stays_running_like_a_primitive() -> None:
     motors = Concurrent(Primitive("m1", 1), Primitive("m2", 2))
     engine = Engine(Hierarchy(Module("Legs", actions=(motors,))), trace=True)

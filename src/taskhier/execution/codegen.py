@@ -195,6 +195,8 @@ INLINE_LINES = 400
 HOST_LINES = 1500
 
 Body = tuple[Source, dict[str, Any]]
+#: The key of the bodies of instances entered by an ALL ⊗ (`Builder._run`).
+ENTERED = "entered"
 
 
 class Builder:
@@ -415,9 +417,11 @@ class Builder:
             src.block("else:")
         for index, (kid, may_exit) in enumerate(zip(plan.kids, exits, strict=True)):
             if may_exit:
-                src.add(f"if k{index}.sensed != tick: k{index}.sense()")
+                if index:  # the first child is sensed above
+                    src.add(f"if k{index}.sensed != tick: k{index}.sense()")
                 src.block(f"if k{index}.exit_found is None:")
-                self._call(src, env, kid, kid.run, "_")
+                entered = self._run(kid, kid in self.facts.checked, entered=True)
+                self._call(src, env, (ENTERED, kid), entered, "_")
                 src.end()
                 src.add(f"else: k{index}.wait()")
             else:
@@ -429,8 +433,11 @@ class Builder:
         return self._build(src, env, plan, "go", f"go {plan.owner.path} {plan.action.name}")
 
     # ------------------------------------------------------------------- instances
-    def _run(self, inst: Instance, checked: bool) -> Callable[[], int]:
-        """The generated `run()` of one instance: the same tick as `Instance.interpret`."""
+    def _run(self, inst: Instance, checked: bool, entered: bool = False) -> Callable[[], int]:
+        """The generated `run()` of one instance: the same tick as `Instance.interpret`.
+
+        `entered`: the variant an ALL ⊗ runs once it has sensed the child and found no
+        exit holding (so neither is done again)."""
         traced = self.traced
         facts = self.facts
         module = inst.module
@@ -455,26 +462,31 @@ class Builder:
         needs_state = traced or (policy is not None and not isinstance(policy, InstancePolicy))
         if simple and instant:
             needs_state = needs_state or any(leaf.dynamic for leaf in _leaves(only))  # type: ignore[arg-type]
-        src.block("if inst.sensed != tick:")
-        call = self._call_of(inst)
-        goals = facts.goals(inst)
-        sense = self._sense
-        sense_lines(src, env, inst, may_exit=may_exit, call=call, sense=sense, goals=goals)
-        src.end()
-        if needs_state:
-            src.block("else:")
-            src.add("state = inst.state")
+        if entered:
+            if needs_state:
+                src.add("state = inst.state")
+        else:
+            src.block("if inst.sensed != tick:")
+            call = self._call_of(inst)
+            goals = facts.goals(inst)
+            sense = self._sense
+            sense_lines(src, env, inst, may_exit=may_exit, call=call, sense=sense, goals=goals)
             src.end()
+            if needs_state:
+                src.block("else:")
+                src.add("state = inst.state")
+                src.end()
         if traced:
             src.need("append")
         if simple:
             assert only is not None
             self._simple(src, env, inst, checked, only, instant)
         else:
-            self._general(src, env, inst, checked, only, instant, may_exit, free)
+            self._general(src, env, inst, checked, only, instant, may_exit, free, entered)
         src.add("return result")
         kind = "traced run" if traced else "run"
-        return self._build(src, env, inst, "run", f"{kind} {inst.path}")
+        key = (ENTERED, inst) if entered else inst
+        return self._build(src, env, key, "run", f"{kind} {inst.path}")
 
     def _simple(
         self,
@@ -528,6 +540,7 @@ class Builder:
         instant: bool,
         may_exit: bool,
         free: str,
+        entered: bool,
     ) -> None:
         """Exits, the decision (per mode and period), then the step of the chosen plan.
 
@@ -535,7 +548,8 @@ class Builder:
         once per invocation), so the code generated is that of a tick without an exit: a
         module whose actions all last one tick is never exiting there."""
         src.add("plan = inst.running")
-        if may_exit:
+        tested = may_exit and not entered
+        if tested:
             env["interpret"] = inst.interpret
             src.add("found = inst.exit_found")
             if free == "True":
@@ -556,7 +570,7 @@ class Builder:
         _decide_lines(src, env, inst, only)
         if inst.module.period > 1:
             src.add("inst.decided = tick")
-        if exiting:
+        if exiting and free != "True":  # otherwise at the switch
             src.add("if chosen is not plan: inst.exiting = False")
         if free != "True":
             src.end()
@@ -566,8 +580,8 @@ class Builder:
         if instant:
             self._instant(src, env, inst, only)
         else:
-            self._step(src, env, inst, only, exiting)
-        if may_exit:
+            self._step(src, env, inst, only, exiting, exiting and free == "True")
+        if tested:
             src.end()
 
     def _instant(self, src: Source, env: dict[str, Any], inst: Instance, only: Plan | None) -> None:
@@ -579,13 +593,25 @@ class Builder:
         src.add("result = 0")
 
     def _step(
-        self, src: Source, env: dict[str, Any], inst: Instance, only: Plan | None, exiting: bool
+        self,
+        src: Source,
+        env: dict[str, Any],
+        inst: Instance,
+        only: Plan | None,
+        exiting: bool,
+        reset: bool,
     ) -> None:
         """Switch to the chosen plan, step it, and leave the rarer endings to `settle`
-        (`exiting`: whether an exit's action may be running)."""
+        (`exiting`: whether an exit's action may be running; `reset`: a new choice ends it)."""
         if self.traced:  # this record goes before those of the subtree
             src.add("append((inst, state, inst.block, chosen.action, inst.started))")
-        src.add("if chosen is not plan: switch(chosen)")
+        if reset:
+            src.block("if chosen is not plan:")
+            src.add("inst.exiting = False")
+            src.add("switch(chosen)")
+            src.end()
+        else:
+            src.add("if chosen is not plan: switch(chosen)")
 
         def after(value: int | None) -> None:
             if value == 0:  # the usual outcome, known when the step is generated
