@@ -340,7 +340,7 @@ class HierarchicalLearner(EngineLearner):
         if call.options_view == self.view:
             return call.options
         node = call.node
-        ex = self._exit(call, state)
+        ex = call.exit if call.exit_view == self.view else self._exit(call, state)
         if ex is not None and ex.action is not None:
             options = [node.by_action[ex.action]]
         elif not node.learned:
@@ -382,16 +382,16 @@ class HierarchicalLearner(EngineLearner):
         """Whether invoking the call now would end it at once: its termination holds with no
         exit action, or, for a child invoked `alone` (not in a ⊗), with a null one, which
         would only spend a tick doing nothing and come back to the same decision."""
-        ex = self._exit(call, self._state(call.node))
+        fresh = call.exit_view != self.view
+        ex = self._exit(call, self._state(call.node)) if fresh else call.exit
         if ex is None:
             return False
         return ex.action is None or (alone and isinstance(ex.action, Null))
 
     def _exit(self, call: Call, state: Any) -> Exit | None:
         """The exit that holds for the call in the current view (its state there), tested
-        once per view: a parent weighing its children and the child itself both ask."""
-        if call.exit_view == self.view:
-            return call.exit
+        once per view: a parent weighing its children and the child itself both ask (they
+        read `call.exit` first while it is of this view)."""
         ex = call.node.exit_in(call.context, state)
         call.exit_view, call.exit = self.view, ex
         return ex
