@@ -28,7 +28,12 @@ from taskhier.core.actions import Concurrent, Invoke, Null, Scheme
 from taskhier.core.errors import ExecutionError
 from taskhier.core.exits import Exit
 from taskhier.execution.instance import Instance
-from taskhier.learning.exploration import EpsilonGreedy, Exploration, greedy_index
+from taskhier.learning.exploration import (
+    EpsilonGreedy,
+    Exploration,
+    greedy_index,
+    untried_index,
+)
 from taskhier.learning.graph import ActionRef, Call, Context, Node, compile_graph, is_learned
 from taskhier.learning.problem import NoAbstraction, Problem
 from taskhier.learning.rates import Rate
@@ -502,17 +507,28 @@ class HierarchicalLearner(EngineLearner):
             top = 0.0
         if store.completion.update(key, self.gamma_once * top):
             self._changed(node)
-            row = self._row(call, refs, state)
-            for i, completion in enumerate(row.completion):
-                if completion == key:
-                    values[i] = self._qvalue(call, refs[i], state, True)
+            completions = self._row(call, refs, state).completion
+            if key in completions:  # (the move stayed in its state)
+                for i, completion in enumerate(completions):
+                    if completion == key:
+                        values[i] = self._qvalue(call, refs[i], state, True)
             call.values_version = node.version
         slot.total += (self.gamma**slot.duration) * reward
         slot.duration += 1
         actions = node.actions
         if refs is not actions:
             values = self._internal_values(call, actions, state)
-        ref = actions[self.exploration.pick(node.name, values, self.rng)]
+        exploration = self.exploration
+        if type(exploration) is EpsilonGreedy:  # its `pick`, written out
+            rng = self.rng
+            if rng.random() < exploration.epsilon:
+                index = int(rng.integers(len(values)))
+            else:
+                untried = untried_index(values) if min(values) <= UNTRIED_LIMIT else None
+                index = values.index(max(values)) if untried is None else untried
+        else:
+            index = exploration.pick(node.name, values, self.rng)
+        ref = actions[index]
         slot.pending = ref
         slot.pending_state = state
         slot.pending_sensors = self.sensors
