@@ -210,11 +210,13 @@ class EngineLearner(ABC):
         root = self.root_slot
         gamma = problem.gamma
         channels = problem.reward_channels
-        new_view, tick, after_tick = self.new_view, engine.tick, self.after_tick
+        tick, after_tick = engine.tick, self.after_tick
         step, encode, sense = env.step, problem.encode, problem.sensors
         acting, owners = self.acting, self.owners
         while True:
-            new_view(sensors)
+            self.sensors = sensors  # `new_view`, inline
+            self.view += 1
+            self.states = {}
             self.tick += 1
             command = tick(sensors)
             after_tick()
@@ -228,10 +230,14 @@ class EngineLearner(ABC):
             self.steps += 1
             reward = float(reward)
             self.info = info
-            for slot in acting:
-                if slot.channel is not None and channels:
-                    slot.reward = float(info["rewards"][slot.channel])
-                else:
+            if channels:
+                for slot in acting:
+                    if slot.channel is not None:
+                        slot.reward = float(info["rewards"][slot.channel])
+                    else:
+                        slot.reward = reward
+            else:
+                for slot in acting:
                     slot.reward = reward
             acting.clear()
             for slot in owners:
