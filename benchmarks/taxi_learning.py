@@ -11,11 +11,12 @@ Dietterich's rewards.
 Figure 5: training throughput (primitive steps per second, evaluation excluded) of flat Q and
 MAXQ-Q against the raw environment (Taxi-v4's env.step in a loop with random actions, the
 ceiling any learner's rate is measured against), median of 5 runs, the runs of the three
-interleaved, with each learner's rate as a fraction of the raw one.
+interleaved, with each learner's rate as a fraction of the raw one. `--clock cpu` times
+them by the process's CPU time instead of the wall clock (steadier on a shared machine).
 
 Usage: python benchmarks/taxi_learning.py [--seeds 10] [--quick] [--json] [--plot FILE.png]
            [--variant dry] [--contenders maxq,flat,...] [--workers 1]
-       python benchmarks/taxi_learning.py --throughput [--runs 5]   # figure 5 only
+       python benchmarks/taxi_learning.py --throughput [--runs 5] [--clock cpu]   # figure 5
 """
 
 from __future__ import annotations
@@ -26,6 +27,7 @@ import platform
 import statistics
 import sys
 import time
+from collections.abc import Callable
 from concurrent.futures import ProcessPoolExecutor
 from dataclasses import asdict, replace
 from typing import Any
@@ -61,31 +63,36 @@ def one_run(job: tuple[str, RunConfig, int]) -> tuple[str, dict[str, Any]]:
     }
 
 
-def raw_rate(steps: int) -> float:
+CLOCKS: dict[str, Callable[[], float]] = {"wall": time.perf_counter, "cpu": time.process_time}
+
+
+def raw_rate(steps: int, clock: str = "wall") -> float:
     """Steps per second of Taxi-v4 alone: env.step with random actions, resetting at the end
     of each episode, as the learners' environment is made."""
     env = taxi_problem("dry").make_env()
     actions = np.random.default_rng(0).integers(6, size=steps).tolist()
     env.reset(seed=0)
     step, reset = env.step, env.reset
-    started = time.perf_counter()
+    now = CLOCKS[clock]
+    started = now()
     for action in actions:
         _, _, terminated, truncated, _ = step(action)
         if terminated or truncated:
             reset()
-    return steps / (time.perf_counter() - started)
+    return steps / (now() - started)
 
 
-def throughput(method: str, steps: int) -> float:
+def throughput(method: str, steps: int, clock: str = "wall") -> float:
     """Primitive steps per second of training alone (no evaluation)."""
     if method == "raw":
-        return raw_rate(steps)
+        return raw_rate(steps, clock)
     config = RunConfig("taxi", "dry", method, steps=steps, alpha=0.5)
     learner = build_learner(config, taxi_problem("dry"), seed=0)
-    started = time.perf_counter()
+    now = CLOCKS[clock]
+    started = now()
     while learner.steps < steps:
         learner.run_episode()
-    return learner.steps / (time.perf_counter() - started)
+    return learner.steps / (now() - started)
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -103,9 +110,15 @@ def main(argv: list[str] | None = None) -> int:
     )
     parser.add_argument("--throughput", action="store_true", help="figure 5 only")
     parser.add_argument("--runs", type=int, default=5, help="throughput runs per contender")
+    parser.add_argument(
+        "--clock",
+        choices=tuple(CLOCKS),
+        default="wall",
+        help="time throughput by the wall clock (default) or the process's CPU time",
+    )
     args = parser.parse_args(argv)
     if args.throughput:
-        figure5 = throughput_figure(args.runs, 5_000 if args.quick else 20_000)
+        figure5 = throughput_figure(args.runs, 5_000 if args.quick else 20_000, args.clock)
         if args.json:
             print(json.dumps({"figure5": figure5, "machine": _machine()}))
         else:
@@ -130,7 +143,7 @@ def main(argv: list[str] | None = None) -> int:
     figure1 = {
         label: Summary(contenders[label], runs[label], optimum).to_json() for label in contenders
     }
-    figure5 = throughput_figure(args.runs, 5_000 if args.quick else 20_000)
+    figure5 = throughput_figure(args.runs, 5_000 if args.quick else 20_000, args.clock)
     report: dict[str, Any] = {}
     for maxq, flat in (("maxq", "flat"), ("maxq-constant", "flat-constant")):
         if maxq in figure1 and flat in figure1:
@@ -179,14 +192,14 @@ def main(argv: list[str] | None = None) -> int:
     return 0
 
 
-def throughput_figure(runs: int, steps: int) -> dict[str, dict[str, Any]]:
+def throughput_figure(runs: int, steps: int, clock: str = "wall") -> dict[str, Any]:
     """Figure 5: the raw environment, flat Q and MAXQ-Q, their runs interleaved."""
     rates: dict[str, list[float]] = {"raw": [], "flat": [], "maxq": []}
     for _ in range(runs):
         for method in rates:
-            rates[method].append(throughput(method, steps))
+            rates[method].append(throughput(method, steps, clock))
     raw = statistics.median(rates["raw"])
-    return {
+    figure: dict[str, Any] = {
         m: {
             "median_steps_per_second": statistics.median(r),
             "of_raw": statistics.median(r) / raw,
@@ -194,13 +207,16 @@ def throughput_figure(runs: int, steps: int) -> dict[str, dict[str, Any]]:
         }
         for m, r in rates.items()
     }
+    figure["clock"] = clock
+    return figure
 
 
-def _print_throughput(figure5: dict[str, dict[str, Any]], runs: int) -> None:
-    for method, r in figure5.items():
+def _print_throughput(figure5: dict[str, Any], runs: int) -> None:
+    for method in ("raw", "flat", "maxq"):
+        r = figure5[method]
         print(
             f"throughput {method}: {r['median_steps_per_second']:.0f} steps/s "
-            f"(median of {runs}), {r['of_raw']:.2f} of raw env.step"
+            f"(median of {runs}, {figure5['clock']} clock), {r['of_raw']:.2f} of raw env.step"
         )
 
 
