@@ -85,6 +85,17 @@ def test_the_clock_is_the_engines_clock_of_the_moment() -> None:
     assert engine.time == 7.0
 
 
+def test_a_record_keeps_the_command_as_it_was_first_asked_for() -> None:
+    engine = Engine(Hierarchy(Module("Root", actions=(Primitive("a", 1),))), trace=True)
+    command = engine.tick({})
+    command["b"] = 2  # as a caller adds to it before recording
+    record = engine.record()
+    command["c"] = 3
+    assert record.command == {"a": 1, "b": 2} and record is engine.record()
+    engine.tick({})
+    assert engine.record() is not record and record.tick == 1
+
+
 def test_record_needs_tracing() -> None:
     engine = Engine(Hierarchy(Module("Root", actions=(NULL,))))
     engine.tick({})

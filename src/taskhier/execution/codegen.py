@@ -313,14 +313,21 @@ class Builder:
         src.add("clock = engine.clock")
         src.block("if clock.__class__ is StepClock:")
         src.add("clock.count = count = clock.count + 1")
-        src.add("engine.time = count * clock.period")
+        src.add("engine.time = now = count * clock.period")
         src.end()
-        src.add("else: engine.time = clock.tick()")
+        src.add("else: engine.time = now = clock.tick()")
         src.add("engine.sensors = sensors")
         src.add("engine.command = command = {}")
-        if self.traced:
+        if self.traced:  # the record is made here, its command copied by `record()`
+            env["new"] = object.__new__
+            env["Recorded"] = engine._record_type
             src.add("engine.raw = trace = []")
             src.add("append = trace.append")
+            src.add("engine._record = record = new(Recorded)")
+            src.add("record._tick = tick")
+            src.add("record._time = now")
+            src.add("record._nodes = trace")
+            src.add("record._command = None")
         src.block("try:")
         src.add("if not root.active: root.start(root_call)")
         value = self._call(src, env, root, root.run, "result", HOST_LINES)  # its only caller
@@ -500,7 +507,7 @@ class Builder:
         """The tick of a module that runs its one action every tick and cannot exit."""
         env["only"] = only
         env["only_action"] = only.action
-        record = "(inst, state, inst.block, only_action, inst.started)"
+        record = f"(inst, state, {_block(inst)}, only_action, inst.started)"
         if instant:
             src.add("if inst.running is not only: inst.running = only")
             if isinstance(only, PrimitivePlan | NullPlan | ConcurrentPlan):
@@ -589,7 +596,7 @@ class Builder:
         src.add("if chosen is not plan: inst.running = chosen")
         self._dispatch(src, env, inst, only, "_")
         if self.traced:
-            src.add("append((inst, state, inst.block, chosen.action, inst.started))")
+            src.add(f"append((inst, state, {_block(inst)}, chosen.action, inst.started))")
         src.add("result = 0")
 
     def _step(
@@ -604,7 +611,7 @@ class Builder:
         """Switch to the chosen plan, step it, and leave the rarer endings to `settle`
         (`exiting`: whether an exit's action may be running; `reset`: a new choice ends it)."""
         if self.traced:  # this record goes before those of the subtree
-            src.add("append((inst, state, inst.block, chosen.action, inst.started))")
+            src.add(f"append((inst, state, {_block(inst)}, chosen.action, inst.started))")
         if reset:
             src.block("if chosen is not plan:")
             src.add("inst.exiting = False")
@@ -670,6 +677,11 @@ class Builder:
             after(None)
         if opened:
             src.end()
+
+
+def _block(inst: Instance) -> str:
+    """The instance's block in its run: its state when it has no partition."""
+    return "state" if inst.partition is None else "inst.block"
 
 
 def resettle(inst: Instance, chosen: Plan, outcome: int) -> int:

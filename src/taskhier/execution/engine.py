@@ -47,6 +47,8 @@ class Engine:
 
     #: What `compiled=None` means; tests switch it to run every rule on both paths.
     compiled_by_default = True
+    #: The class of the records `record()` gives (set below; generated ticks make them).
+    _record_type: type[TickRecord]
 
     def __init__(
         self,
@@ -72,6 +74,9 @@ class Engine:
         self.sensors: Mapping[str, Any] = {}
         self.command: dict[str, Any] = {}
         self.raw: list[RawNode | None] | None = None
+        self._record: TickRecord | None = None
+        """The record of the last traced tick, made as the tick starts; `record()` copies
+        the command into it."""
         self.interrupt_listeners: list[Callable[[Instance], None]] = []
         self.perception: dict[tuple[str, str], Instance] = {}
         """The perception instances by (scope prefix, module name): one per scope."""
@@ -107,6 +112,11 @@ class Engine:
         self.command = command
         if self.tracing:
             self.raw = []
+            self._record = record = _new_record(_Recorded)  # no __init__ frame
+            record._tick = self.tick_no
+            record._time = self.time
+            record._nodes = self.raw
+            record._command = None
         root = self.root
         try:
             if not root.active:
@@ -191,8 +201,7 @@ class Engine:
             return
         if self._variants is not None:
             self._variants.use(on)
-        if not on:
-            self.raw = None
+        self.raw = self._record = None
         self.tracing = on
 
     def validate_sensors(self, sensors: Mapping[str, Any]) -> None:
@@ -232,7 +241,7 @@ class Engine:
         self.time = 0.0
         self.interruptions = 0
         self.done = False
-        self.raw = None
+        self.raw = self._record = None
         self.command = {}
 
     def conflict(self, effector: str, second: Plan) -> None:
@@ -276,19 +285,17 @@ class Engine:
         return list(self._by_path.values())
 
     def record(self) -> TickRecord:
-        """The execution tree of the last tick (requires `trace=True`)."""
-        raw = self.raw
-        if raw is None:
+        """The execution tree of the last tick (requires `trace=True`), with the command as
+        it is when first asked for (the same record until the next tick)."""
+        record = self._record
+        if record is None:
             if self.tracing:
                 raise ExecutionError("no tick has run since tracing was switched on")
             raise ExecutionError(
                 "tracing is off: build the Engine with trace=True or call set_tracing(True)"
             )
-        record = _new_record(_Recorded)  # no __init__ frame: records are made every tick
-        record._tick = self.tick_no
-        record._time = self.time
-        record._nodes = raw
-        record._command = dict(self.command)
+        if record._command is None:
+            record._command = self.command.copy()
         return record
 
 
@@ -340,6 +347,7 @@ class _Recorded(TickRecord):
 
 
 _new_record = object.__new__
+Engine._record_type = _Recorded
 
 
 def _mode(mode: Mode | str) -> Mode:

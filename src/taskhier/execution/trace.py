@@ -52,7 +52,7 @@ class TickRecord:
         self._tick = tick
         self._time = time
         self._nodes: Any = tuple(nodes)
-        self._command = command
+        self._command: Any = command  # None in a record whose command is not yet copied
 
     @property
     def tick(self) -> int:
@@ -67,7 +67,8 @@ class TickRecord:
     @property
     def command(self) -> dict[str, Any]:
         """The joint command of the tick, by effector."""
-        return self._command
+        command: dict[str, Any] = self._command
+        return command
 
     @property
     def nodes(self) -> tuple[NodeRecord, ...]:
