@@ -10,6 +10,7 @@ from taskhier.domains.taxi import taxi_problem
 from taskhier.execution.engine import Mode
 from taskhier.execution.instance import Instance
 from taskhier.learning import FlatQLearner, HierarchicalLearner, LearnedPolicy
+from taskhier.learning.exploration import greedy_index
 from taskhier.learning.graph import ActionRef, Call
 from taskhier.learning.problem import Problem
 from taskhier.learning.rates import Rate
@@ -82,7 +83,8 @@ class Uncached(HierarchicalLearner):
     def _value(self, call: Call) -> float:
         state = self._state(call.node)
         options = self._options(call, state)
-        return known(max(self._qvalue(call, r, state, False) for r in options))
+        chosen = greedy_index([self._qvalue(call, r, state, True) for r in options])
+        return known(self._qvalue(call, options[chosen], state, False))
 
     def _patch(self, call: Call, key: object, leaf: object) -> None:
         pass

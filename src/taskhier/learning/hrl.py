@@ -307,10 +307,13 @@ class HierarchicalLearner(EngineLearner):
         return min(values) if ref.scheme is Scheme.ALL else max(values)
 
     def _value(self, call: Call) -> float:
-        """V(i, s): the best external value of the call's options, cached per view and
-        version (a value is recomputed only after a table below the node changed). Without
-        pseudo-rewards the external values are the internal ones, so they are read through
-        (and kept by) `_internal_values`, where the module's own decision finds them."""
+        """V(i, s): the external value of the option the module would choose, cached per
+        view and version (a value is recomputed only after a table below the node changed).
+        With pseudo-rewards the module chooses by its internal values, so its parent must
+        count what that choice earns, not the best external value: a shortcut its
+        pseudo-reward forbids it is not one it will take. Without pseudo-rewards the two are
+        the same, read through (and kept by) `_internal_values`, where the module's own
+        decision finds them."""
         node = call.node
         if call.value_view == self.view and call.value_version == node.version:
             return call.value
@@ -318,10 +321,12 @@ class HierarchicalLearner(EngineLearner):
         refs = self._options(call, state)
         if self.smdp or not node.store.internal:
             best = max(self._internal_values(call, refs, state))
-        elif node.simple:
-            best = max(self._leaf_values(call, refs, state, False))
         else:
-            best = max(self._qvalue(call, r, state, False) for r in refs)
+            chosen = greedy_index(self._internal_values(call, refs, state))
+            if node.simple:
+                best = self._leaf_values(call, refs, state, False)[chosen]
+            else:
+                best = self._qvalue(call, refs[chosen], state, False)
         best = known(best)
         call.value_view, call.value_version, call.value = self.view, node.version, best
         return best

@@ -2,6 +2,7 @@
 
 import pytest
 
+from taskhier.core.actions import Invoke
 from taskhier.domains.fourroom.learning import (
     fourroom_problem,
     hierarchy_mean_return,
@@ -11,6 +12,8 @@ from taskhier.domains.fourroom.learning import (
 )
 from taskhier.domains.fourroom.run import run_episode
 from taskhier.learning import HierarchicalLearner, evaluate
+from taskhier.learning.experiment import RunConfig, build_learner
+from taskhier.learning.graph import Context
 
 
 def test_exact_values_match_the_hand_coded_route() -> None:
@@ -53,3 +56,22 @@ def test_a_learned_sequential_house_never_beats_its_hierarchy_best() -> None:
         for _ in range(50):
             learner.run_episode()
         assert evaluate(problem).mean <= best + 1e-9
+
+
+def test_a_parent_values_a_child_by_what_the_child_will_do_not_its_best_shortcut() -> None:
+    """Y(9) at y = 5 could end in one step by leaving its half, which its pseudo-reward
+    forbids it: Y walks to 9 (4 steps and its exit), so that is what the House must count,
+    not the −2 of the shortcut (which kept seed 2's sequential house 0.15 below its DP)."""
+    problem = fourroom_problem("sequential")
+    config = RunConfig("fourroom", "sequential", "maxq", steps=40_000, execution="strict")
+    learner = build_learner(config, problem, seed=2)
+    assert isinstance(learner, HierarchicalLearner)
+    while learner.steps < config.steps:
+        learner.run_episode()
+    y_axis = learner.nodes["Y"]
+    up_and_out = next(a for a in problem.hierarchy.root.actions if a.name == "Y(9|out, up@9)")
+    assert isinstance(up_and_out, Invoke)
+    seen = learner.value(y_axis, Context.of(up_and_out), {"x": 2, "y": 5})
+    assert seen == pytest.approx(-5.0), "four steps up and the exit, not one step out"
+    best = hierarchy_mean_return("sequential")
+    assert evaluate(problem, mode="hierarchical").mean == pytest.approx(best, abs=0.05)
