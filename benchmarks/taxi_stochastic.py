@@ -13,6 +13,7 @@ rainy-optimal policy, evaluated exactly on the fickle model, is an observation p
 so a lower bound for the best one.
 
 Usage: python benchmarks/taxi_stochastic.py [--seeds 10] [--steps 300000] [--json]
+           [--plot FILE.png]; --replot REPORT.json --plot FILE.png draws a saved --json report
 """
 
 from __future__ import annotations
@@ -20,6 +21,7 @@ from __future__ import annotations
 import argparse
 import json
 import statistics
+from pathlib import Path
 from typing import Any
 
 import numpy as np
@@ -30,6 +32,7 @@ from taskhier.domains.taxi.strict import strict_optimum, strict_policy_return
 from taskhier.learning import RunConfig, evaluate, policy_evaluation, train
 from taskhier.learning.experiment import RunResult
 from taskhier.parallel import run_seeds
+from taskhier.viz.plots import plot_curves
 
 VARIANT = "rainy-fickle"
 
@@ -60,6 +63,27 @@ def observation_policy_value(name: str, policy: np.ndarray) -> float:
     return float(np.dot(model.start, values))
 
 
+def plot(report: dict[str, Any], path: str) -> Path:
+    """The polling and strict curves of a report (both exact), with the two bounds."""
+    runs = report["runs"]
+    series = {
+        "polling, exact": [[(int(a), float(b)) for a, b in r["curve"]] for r in runs],
+        "strict, exact": [[(int(a), float(b)) for a, b in r["strict_curve"]] for r in runs],
+    }
+    return plot_curves(
+        series,
+        path,
+        title=f"Taxi-v4 ({VARIANT}), MAXQ-Q: greedy return of the same values",
+        ylim=(-2, 5),
+        references={
+            "rainy-optimal policy (a lower bound of the best)": report[
+                "rainy_optimal_policy_lower_bound"
+            ],
+            "best strict execution on observations": report["strict_hierarchy_optimum"],
+        },
+    )
+
+
 def _spread(values: list[float]) -> dict[str, float | None]:
     """Mean and 95 % half-width over seeds."""
     ci = 1.96 * statistics.stdev(values) / len(values) ** 0.5 if len(values) > 1 else None
@@ -77,7 +101,15 @@ def main(argv: list[str] | None = None) -> int:
         "--ray", metavar="ADDRESS", help="local, auto, HOST:PORT or ray://HOST:PORT"
     )
     parser.add_argument("--json", action="store_true")
+    parser.add_argument("--plot", help="write both exact curves, with 95 % bands, to this PNG")
+    parser.add_argument("--replot", metavar="REPORT", help="plot a saved --json report, no run")
     args = parser.parse_args(argv)
+    if args.replot:
+        if not args.plot:
+            parser.error("--replot needs --plot FILE.png")
+        with open(args.replot) as saved:
+            plot(json.load(saved), args.plot)
+        return 0
     upper = optimal_mean_return(VARIANT)
     lower = observation_policy_value(VARIANT, optimal_policy("rainy"))
     jobs = [(seed, args.steps, args.repeats, args.eval_every) for seed in range(args.seeds)]
@@ -123,6 +155,8 @@ def main(argv: list[str] | None = None) -> int:
         "mean": statistics.fmean(diffs),
         "seeds_polling_better": sum(d > 0 for d in diffs),
     }
+    if args.plot:
+        report["plot"] = str(plot(report, args.plot))
     if args.json:
         print(json.dumps(report))
         return 0

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import math
 import statistics
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
 from pathlib import Path
 
 import matplotlib
@@ -29,14 +29,16 @@ def band(curves: Sequence[Curve]) -> tuple[list[int], list[float], list[float]]:
 
 
 def plot_curves(
-    series: dict[str, Sequence[Curve]],
+    series: Mapping[str, Sequence[Curve]],
     path: str | Path,
     *,
     title: str,
     optimum: float | None = None,
     ylim: tuple[float, float] | None = None,
+    references: dict[str, float] | None = None,
 ) -> Path:
-    """One line per label (mean over seeds) with its band; a dashed line at the optimum."""
+    """One line per label (mean over seeds) with its band; a dashed line at the optimum, and
+    a dotted one at each of `references` (label → value), e.g. a structure's own best."""
     figure, axes = plt.subplots(figsize=(7, 4.2))
     for label, curves in series.items():
         steps, means, halves = band(curves)
@@ -54,6 +56,8 @@ def plot_curves(
             linewidth=1,
             label=f"exact optimum {optimum:.2f}",
         )
+    for label, value in (references or {}).items():
+        axes.axhline(value, color="grey", linestyle=":", linewidth=1, label=f"{label} {value:.2f}")
     axes.set_xlabel("primitive steps")
     axes.set_ylabel("greedy mean return")
     axes.set_title(title)
