@@ -360,6 +360,18 @@ def test_exits_tested_without_a_loop_agree_before_and_after_starts(mode: str) ->
     assert "for ex in" not in source and "_w0 == i0_state" in source
 
 
+def test_a_leaf_that_always_runs_its_one_action_has_it_from_its_start() -> None:
+    boom = Module("Boom", inputs=("t",), observe=lambda t: 1 / t, actions=(Primitive("b", 1),))
+    left = Module("Left", actions=(Primitive("l", 1),))
+    root = Module("Root", actions=(Concurrent(boom, left),))
+    assert agree(lambda: Hierarchy(root, sensors=["t"]), [{"t": 0}, {"t": 1}]) == ["observe"]
+    engine = Engine(Hierarchy(root, sensors=["t"]), compiled=True)
+    assert "running" not in generated_source(engine.instance("Root/Left").run)
+    with pytest.raises(ExecutionError):
+        engine.tick({"t": 0})
+    assert engine.instance("Root/Left").action is left.actions[0], "started, not yet run"
+
+
 def test_outcomes_known_when_generating_are_not_tested() -> None:
     leg = Module("Leg", inputs=("t",), actions=(Primitive("knee", lambda s: s),))
     walk = Module("Walk", actions=(Invoke(leg),))

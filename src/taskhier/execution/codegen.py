@@ -57,9 +57,9 @@ class Variants:
     A parent's function calls (or contains) its children's functions, so switching tracing
     means swapping every instance's `run` and every plan's `go` together (`use`)."""
 
-    def __init__(self, engine: Engine) -> None:
+    def __init__(self, engine: Engine, facts: Facts) -> None:
         self.engine = engine
-        self.facts = Facts(engine.root)
+        self.facts = facts
         self._built: dict[bool, Builder] = {}
 
     def use(self, traced: bool) -> None:
@@ -76,10 +76,10 @@ class Variants:
         self.engine._bind_tick()
 
 
-def compile_engine(engine: Engine) -> Variants:
+def compile_engine(engine: Engine, facts: Facts) -> Variants:
     """Replace every instance's `run` and its leaf plans' `go` by generated functions (traced
     as the engine is); the variants returned switch tracing later."""
-    variants = Variants(engine)
+    variants = Variants(engine, facts)
     variants.use(engine.tracing)
     return variants
 
@@ -155,6 +155,17 @@ class Facts:
                 return False
             seen |= effectors
         return True
+
+    def steady(self, inst: Instance, polling: bool) -> Plan | None:
+        """The plan the instance runs at every tick while it is active, when it has one: a
+        module without a policy or exits, deciding every tick by polling, whose one action
+        lasts a tick (so `Instance.start` can make it the running plan at once)."""
+        module = inst.module
+        if not polling or module.period != 1 or module.policy is not None:
+            return None
+        if self.may_exit(inst) or not self.instant_only(inst):
+            return None
+        return inst.decide()
 
     def instant_only(self, inst: Instance) -> bool:
         """Whether every action the instance may run lasts one tick and always acts."""
@@ -509,7 +520,8 @@ class Builder:
         env["only_action"] = only.action
         record = f"(inst, state, {_block(inst)}, only_action, inst.started)"
         if instant:
-            src.add("if inst.running is not only: inst.running = only")
+            if inst.steady is not only:  # otherwise start() made it the running plan
+                src.add("if inst.running is not only: inst.running = only")
             if isinstance(only, PrimitivePlan | NullPlan | ConcurrentPlan):
                 _write_lines(src, env, _leaves(only), checked, "state")
             else:

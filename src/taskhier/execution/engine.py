@@ -13,7 +13,7 @@ from taskhier.core.actions import Action, Concurrent, Invoke, Primitive
 from taskhier.core.errors import ExecutionError
 from taskhier.core.hierarchy import ARGUMENT, Hierarchy
 from taskhier.execution.clock import Clock, StepClock
-from taskhier.execution.codegen import Variants, compile_engine
+from taskhier.execution.codegen import Facts, Variants, compile_engine
 from taskhier.execution.failures import explain
 from taskhier.execution.instance import ACTIVE, EXITED, INTERRUPTED, STARTED, Instance
 from taskhier.execution.plans import Plan
@@ -97,7 +97,10 @@ class Engine:
         self._fast_tick: Callable[[Mapping[str, Any]], dict[str, Any]] | None = None
         """`tick` generated for this engine (compiled only): the same steps as the method."""
         self.compiled = Engine.compiled_by_default if compiled is None else bool(compiled)
-        self._variants: Variants | None = compile_engine(self) if self.compiled else None
+        facts = Facts(self.root)
+        for inst in self.root.walk():
+            inst.steady = facts.steady(inst, self.polling)
+        self._variants: Variants | None = compile_engine(self, facts) if self.compiled else None
         self._bind_tick()
 
     # ----------------------------------------------------------------- running

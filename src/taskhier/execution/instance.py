@@ -75,6 +75,7 @@ class Instance:
         "sources",
         "started",
         "state",
+        "steady",
         "uses_memory",
     )
 
@@ -139,6 +140,9 @@ class Instance:
         self.started = _NEVER
         """The tick of the last start: the instance's status is `STARTED` in that tick."""
         self.active = False
+        self.steady: Plan | None = None
+        """The plan the instance runs at every tick it is active, made the running plan by
+        `start` (set by the engine: `codegen.Facts.steady`)."""
 
     # ----------------------------------------------------------------- building
     def _perception(self, engine: Engine, hierarchy: Hierarchy, module: Module) -> Instance:
@@ -315,6 +319,8 @@ class Instance:
                     found = ex
                     break
             self.exit_found = found
+        if self.steady is not None:
+            self.running = self.steady
 
     def interpret(self) -> int:
         """One tick of this instance, interpreted: check exits, decide (per mode), step."""
