@@ -10,7 +10,8 @@ hierarchy), final greedy return, stored values, and per scheme a table of learne
 values against exact hierarchical values.
 
 Usage: python benchmarks/fourroom_learning.py [--seeds 10] [--steps 40000] [--json]
-           [--contenders concurrent-all,...] [--workers 1]
+           [--contenders concurrent-all,...] [--workers 1] [--plot FILE.png]
+       python benchmarks/fourroom_learning.py --replot REPORT.json --plot FILE.png
 """
 
 from __future__ import annotations
@@ -18,6 +19,7 @@ from __future__ import annotations
 import argparse
 import json
 import statistics
+from pathlib import Path
 from typing import Any
 
 from taskhier.domains.fourroom.learning import (
@@ -31,6 +33,7 @@ from taskhier.learning import HierarchicalLearner
 from taskhier.learning.experiment import RunConfig, RunResult, Summary, build_learner, train
 from taskhier.learning.graph import Context
 from taskhier.parallel import run_seeds
+from taskhier.viz.plots import plot_curves
 
 CONTENDERS = {
     "concurrent-all": ("concurrent", "all", "maxq"),
@@ -87,7 +90,15 @@ def main(argv: list[str] | None = None) -> int:
         "--ray", metavar="ADDRESS", help="local, auto, HOST:PORT or ray://HOST:PORT"
     )
     parser.add_argument("--json", action="store_true")
+    parser.add_argument("--plot", help="write each contender's curve, less its own best, to a PNG")
+    parser.add_argument("--replot", metavar="REPORT", help="plot a saved --json report, no run")
     args = parser.parse_args(argv)
+    if args.replot:
+        if not args.plot:
+            parser.error("--replot needs --plot FILE.png")
+        with open(args.replot) as saved:
+            plot(json.load(saved), args.plot)
+        return 0
     optimum = optimal_mean_return()
     chosen = args.contenders.split(",")
     unknown = [c for c in chosen if c not in CONTENDERS]
@@ -160,6 +171,8 @@ def main(argv: list[str] | None = None) -> int:
                 for x, y in sample
             },
         }
+    if args.plot:
+        report["plot"] = str(plot(report, args.plot))
     if args.json:
         print(json.dumps(report))
         return 0
@@ -186,6 +199,24 @@ def main(argv: list[str] | None = None) -> int:
                 f"   cell {cell:5}  exact {row['exact']:7.2f}  learned {row['learned_mean']:7.2f}"
             )
     return 0
+
+
+def plot(report: dict[str, Any], path: str) -> Path:
+    """Each contender's greedy return less its own best (exact DP within its structure),
+    mean over seeds with a 95 % band: 0 is where a structure cannot do better."""
+    series = {}
+    for label, summary in report["contenders"].items():
+        best = summary.get("own_optimum", report["optimum"])
+        series[label] = [
+            [(int(s), float(v) - best) for s, v in curve] for curve in summary["curves"].values()
+        ]
+    return plot_curves(
+        series,
+        path,
+        title="four-room house: greedy return less each structure's own best",
+        ylim=(-1.0, 0.2),
+        references={"own best": 0.0},
+    )
 
 
 def _f(value: float | None) -> str:
