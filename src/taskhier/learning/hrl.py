@@ -720,6 +720,11 @@ class HierarchicalLearner(EngineLearner):
         for above in node.upward:
             above.version += 1
 
+    def _exit_action_holds(self, call: Call, state: Any) -> bool:
+        """Whether an exit with an exit action holds for the call in `state`."""
+        ex = call.node.exit_in(call.context, state)
+        return ex is not None and ex.action is not None
+
     def _learn(
         self,
         slot: Slot,
@@ -758,6 +763,16 @@ class HierarchicalLearner(EngineLearner):
             best, internal = self._greedy(call, after, running)
             same = not store.internal
             external = internal if same else known(self._qvalue(call, best, after, False))
+            if pseudo is not None and not slot.lockstep and self._exit_action_holds(call, after):
+                # The module takes its exit action and ends: what follows is known, not learned
+                # (an untried exit read as 0 made a move off target look like a shortcut). A
+                # ⊗ child whose exit holds may wait there for its siblings instead.
+                leaves = store.leaves
+                exit_reward = known(
+                    leaves.values.get(self._keys(call, best, after)[1], leaves.default)
+                )
+                internal = exit_reward + pseudo(after, call.context.goal)
+                external = exit_reward
         table = store.completion
         inner = store.internal
         changed = inner is not None and not inner
