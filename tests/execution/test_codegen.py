@@ -372,6 +372,18 @@ def test_a_leaf_that_always_runs_its_one_action_has_it_from_its_start() -> None:
     assert engine.instance("Root/Left").action is left.actions[0], "started, not yet run"
 
 
+def test_a_leaf_that_copies_one_sensor_stores_it_without_a_local() -> None:
+    leaf = Module("Leaf", inputs=("t",), actions=(Primitive("a", 1),))
+    root = Module("Root", actions=(Invoke(leaf),))
+    engine = Engine(Hierarchy(root, sensors=["t"]), compiled=True)
+    assert "inst.state = inst.block = sensors['t']" in generated_source(
+        engine.instance("Root/Leaf").run
+    )
+    assert engine.tick({"t": 4}) == {"a": 1} and engine.instance("Root/Leaf").block == 4
+    with pytest.raises(ExecutionError, match="reads sensor 't'"):
+        engine.tick({})
+
+
 def test_outcomes_known_when_generating_are_not_tested() -> None:
     leg = Module("Leg", inputs=("t",), actions=(Primitive("knee", lambda s: s),))
     walk = Module("Walk", actions=(Invoke(leg),))

@@ -291,7 +291,14 @@ class Builder:
             call = self._call_of(inst)
             goals = self.facts.goals(inst)
             sense_lines(
-                body, mine, inst, may_exit=may_exit, call=call, sense=self._sense, goals=goals
+                body,
+                mine,
+                inst,
+                may_exit=may_exit,
+                call=call,
+                sense=self._sense,
+                goals=goals,
+                keep_state=False,
             )
             body.build("sense", f"{GENERATED}sense {inst.path}>", mine)
             found = self.senses[inst] = (body, mine)
@@ -488,7 +495,16 @@ class Builder:
             call = self._call_of(inst)
             goals = facts.goals(inst)
             sense = self._sense
-            sense_lines(src, env, inst, may_exit=may_exit, call=call, sense=sense, goals=goals)
+            sense_lines(
+                src,
+                env,
+                inst,
+                may_exit=may_exit,
+                call=call,
+                sense=sense,
+                goals=goals,
+                keep_state=needs_state,
+            )
             src.end()
             if needs_state:
                 src.block("else:")
@@ -566,7 +582,10 @@ class Builder:
         A tick in which an exit holds is left to `Instance.interpret` (it meets one at most
         once per invocation), so the code generated is that of a tick without an exit: a
         module whose actions all last one tick is never exiting there."""
-        src.add("plan = inst.running")
+        # the running plan, read once where the decision needs it, else where it is switched
+        current = "inst.running" if free == "True" else "plan"
+        if free != "True":
+            src.add("plan = inst.running")
         tested = may_exit and not entered
         if tested:
             env["interpret"] = inst.interpret
@@ -597,15 +616,17 @@ class Builder:
             src.add("chosen = plan")
             src.end()
         if instant:
-            self._instant(src, env, inst, only)
+            self._instant(src, env, inst, only, current)
         else:
-            self._step(src, env, inst, only, exiting, exiting and free == "True")
+            self._step(src, env, inst, only, exiting, exiting and free == "True", current)
         if tested:
             src.end()
 
-    def _instant(self, src: Source, env: dict[str, Any], inst: Instance, only: Plan | None) -> None:
+    def _instant(
+        self, src: Source, env: dict[str, Any], inst: Instance, only: Plan | None, current: str
+    ) -> None:
         """A module that only ever issues one-tick actions: nothing to start or stop."""
-        src.add("if chosen is not plan: inst.running = chosen")
+        src.add(f"if chosen is not {current}: inst.running = chosen")
         self._dispatch(src, env, inst, only, "_")
         if self.traced:
             src.add(f"append((inst, state, {_block(inst)}, chosen.action, inst.started))")
@@ -619,18 +640,20 @@ class Builder:
         only: Plan | None,
         exiting: bool,
         reset: bool,
+        current: str,
     ) -> None:
         """Switch to the chosen plan, step it, and leave the rarer endings to `settle`
-        (`exiting`: whether an exit's action may be running; `reset`: a new choice ends it)."""
+        (`exiting`: whether an exit's action may be running; `reset`: a new choice ends it;
+        `current`: the running plan)."""
         if self.traced:  # this record goes before those of the subtree
             src.add(f"append((inst, state, {_block(inst)}, chosen.action, inst.started))")
         if reset:
-            src.block("if chosen is not plan:")
+            src.block(f"if chosen is not {current}:")
             src.add("inst.exiting = False")
             src.add("switch(chosen)")
             src.end()
         else:
-            src.add("if chosen is not plan: switch(chosen)")
+            src.add(f"if chosen is not {current}: switch(chosen)")
 
         def after(value: int | None) -> None:
             if value == 0:  # the usual outcome, known when the step is generated

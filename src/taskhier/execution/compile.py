@@ -215,6 +215,7 @@ def sense_lines(
     call: Invoke | None = None,
     sense: Callable[[Source, dict[str, Any], Instance], None] | None = None,
     goals: bool = True,
+    keep_state: bool = True,
 ) -> None:
     """The lines that sense `inst` in tick ``tick``: read its inputs into locals, call observe
     and partition once, store state and block, and find the exit that holds (only when
@@ -222,7 +223,8 @@ def sense_lines(
     the instance, lets its arguments be read without `read_argument`; `sense(src, env,
     source)`, when given, writes the sensing of an input instance in place of its call;
     without `goals` (no invocation of the instance has a goal) its exits are the module's
-    once it has started, and are tested one by one without a loop."""
+    once it has started, and are tested one by one without a loop; without `keep_state`
+    the caller does not read the local ``state``."""
     sensors = [
         inst.prefix + s for s in inst.sources if isinstance(s, str) and not s.startswith(ARGUMENT)
     ]
@@ -233,6 +235,15 @@ def sense_lines(
     src.add("inst.sensed = tick")
     if sensors:
         src.need("sensors")
+    copy = inst.observe is None and inst.partition is None and len(inst.sources) == len(sensors)
+    if copy and len(sensors) == 1 and not keep_state and not may_exit:
+        src.add(f"inst.state = inst.block = sensors[{sensors[0]!r}]", "sensors")
+        src.end()
+        src.block("except KeyError as error:")
+        src.add(f"missing(inst, {tuple(sensors)!r}, error)")
+        src.add("raise")
+        src.end()
+        return
     values = []
     plain = [isinstance(s, str) and not s.startswith(ARGUMENT) for s in inst.sources]
     # sensors read after every other input are read in the line that uses them (reading
