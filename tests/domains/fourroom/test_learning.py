@@ -75,3 +75,17 @@ def test_a_parent_values_a_child_by_what_the_child_will_do_not_its_best_shortcut
     assert seen == pytest.approx(-5.0), "four steps up and the exit, not one step out"
     best = hierarchy_mean_return("sequential")
     assert evaluate(problem, mode="hierarchical").mean == pytest.approx(best, abs=0.05)
+
+
+def test_a_move_out_through_a_doorway_is_not_learned_as_a_shortcut() -> None:
+    """Y's state is its y alone, and 'up' at y = 4 leaves its half through the doorway at
+    x = 7 (its goal 'out of the half' then holds, and its exit follows). Read from the
+    untried exit as worth 0, that made 'up' Y(2)'s greedy move at every x, and at x = 5 it
+    stays put: seed 5's strict house looped there to the time limit at 62 k steps."""
+    problem = fourroom_problem("sequential")
+    config = RunConfig("fourroom", "sequential", "maxq", steps=62_000, execution="strict")
+    learner = build_learner(config, problem, seed=5)
+    while learner.steps < config.steps:
+        learner.run_episode()
+    best = hierarchy_mean_return("sequential")
+    assert evaluate(problem, mode="hierarchical").mean == pytest.approx(best)
