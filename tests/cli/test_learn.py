@@ -172,6 +172,15 @@ def test_a_fourroom_summary_reports_the_hierarchy_best_beside_the_flat_optimum()
     assert "hierarchy optimum" in table and "-10.35" in table
 
 
+def test_a_strict_taxi_summary_reports_the_best_strict_execution() -> None:
+    args = ["learn", "taxi", "--variant", "rainy-fickle", "--steps", "1000", "--eval-every", "1000"]
+    strict = json.loads(taskhier(*args, "--execution", "strict", "--json").stdout)
+    assert strict["hierarchy_optimum"] == pytest.approx(1.3218, abs=1e-3)
+    assert strict["optimum"] > 4.5, "the optimum by polling is far above what strict can do"
+    polling = json.loads(taskhier(*args, "--json").stdout)
+    assert polling["hierarchy_optimum"] is None
+
+
 #: Seconds a few seeds may take on a shared, busy machine (they take one or two when idle).
 SLOW = 600
 #: Flat Q on the two-agent domain: cheap, and its curves differ from seed to seed.

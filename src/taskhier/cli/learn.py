@@ -464,9 +464,17 @@ def _train_parallel(
 
 
 def _hierarchy_best(args: argparse.Namespace, variant: str) -> float | None:
-    """The best a four-room hierarchy can do (flat Q can reach the joint-move optimum)."""
-    if args.domain != "fourroom" or args.method == "flat":
+    """The best the hierarchy can do where its structure keeps it below the optimum: a
+    four-room hierarchy (flat Q can reach the joint-move optimum), or the taxi executed
+    strictly (a fickle passenger can change the destination while Navigate is locked in)."""
+    if args.method == "flat":
         return None
-    from taskhier.domains.fourroom.learning import hierarchy_mean_return
+    if args.domain == "fourroom":
+        from taskhier.domains.fourroom.learning import hierarchy_mean_return
 
-    return hierarchy_mean_return(variant)
+        return hierarchy_mean_return(variant)
+    if args.domain == "taxi" and args.execution == "strict":
+        from taskhier.domains.taxi.strict import strict_optimum
+
+        return strict_optimum(variant)
+    return None
