@@ -33,7 +33,7 @@ from taskhier.learning import HierarchicalLearner
 from taskhier.learning.experiment import RunConfig, RunResult, Summary, build_learner, train
 from taskhier.learning.graph import Context
 from taskhier.parallel import run_seeds
-from taskhier.viz.plots import plot_curves
+from taskhier.viz.plots import add_plot_options, plot_curves, replot_if_asked
 
 CONTENDERS = {
     "concurrent-all": ("concurrent", "all", "maxq"),
@@ -90,14 +90,9 @@ def main(argv: list[str] | None = None) -> int:
         "--ray", metavar="ADDRESS", help="local, auto, HOST:PORT or ray://HOST:PORT"
     )
     parser.add_argument("--json", action="store_true")
-    parser.add_argument("--plot", help="write each contender's curve, less its own best, to a PNG")
-    parser.add_argument("--replot", metavar="REPORT", help="plot a saved --json report, no run")
+    add_plot_options(parser, "each contender's curve, less its own best")
     args = parser.parse_args(argv)
-    if args.replot:
-        if not args.plot:
-            parser.error("--replot needs --plot FILE.png")
-        with open(args.replot) as saved:
-            plot(json.load(saved), args.plot)
+    if replot_if_asked(parser, args, plot):
         return 0
     optimum = optimal_mean_return()
     chosen = args.contenders.split(",")

@@ -32,7 +32,7 @@ from taskhier.domains.taxi.strict import strict_optimum, strict_policy_return
 from taskhier.learning import RunConfig, evaluate, policy_evaluation, train
 from taskhier.learning.experiment import RunResult
 from taskhier.parallel import run_seeds
-from taskhier.viz.plots import plot_curves
+from taskhier.viz.plots import add_plot_options, plot_curves, replot_if_asked
 
 VARIANT = "rainy-fickle"
 
@@ -101,14 +101,9 @@ def main(argv: list[str] | None = None) -> int:
         "--ray", metavar="ADDRESS", help="local, auto, HOST:PORT or ray://HOST:PORT"
     )
     parser.add_argument("--json", action="store_true")
-    parser.add_argument("--plot", help="write both exact curves, with 95 % bands, to this PNG")
-    parser.add_argument("--replot", metavar="REPORT", help="plot a saved --json report, no run")
+    add_plot_options(parser, "both exact curves, with 95 % bands")
     args = parser.parse_args(argv)
-    if args.replot:
-        if not args.plot:
-            parser.error("--replot needs --plot FILE.png")
-        with open(args.replot) as saved:
-            plot(json.load(saved), args.plot)
+    if replot_if_asked(parser, args, plot):
         return 0
     upper = optimal_mean_return(VARIANT)
     lower = observation_policy_value(VARIANT, optimal_policy("rainy"))

@@ -2,10 +2,13 @@
 
 from __future__ import annotations
 
+import argparse
+import json
 import math
 import statistics
-from collections.abc import Mapping, Sequence
+from collections.abc import Callable, Mapping, Sequence
 from pathlib import Path
+from typing import Any
 
 import matplotlib
 
@@ -70,3 +73,24 @@ def plot_curves(
     figure.savefig(target, dpi=110)
     plt.close(figure)
     return target
+
+
+def add_plot_options(parser: argparse.ArgumentParser, what: str) -> None:
+    """`--plot FILE.png` (write `what`) and `--replot REPORT` (draw a saved --json report)."""
+    parser.add_argument("--plot", help=f"write {what} to this PNG")
+    parser.add_argument("--replot", metavar="REPORT", help="plot a saved --json report, no run")
+
+
+def replot_if_asked(
+    parser: argparse.ArgumentParser,
+    args: argparse.Namespace,
+    draw: Callable[[dict[str, Any], str], object],
+) -> bool:
+    """Draw the report named by `--replot` into `--plot`; True when that is all to do."""
+    if not args.replot:
+        return False
+    if not args.plot:
+        parser.error("--replot needs --plot FILE.png")
+    with open(args.replot) as saved:
+        draw(json.load(saved), args.plot)
+    return True
