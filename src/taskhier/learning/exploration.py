@@ -47,6 +47,15 @@ def untried_index(values: Sequence[float]) -> int | None:
     return None
 
 
+def epsilon_greedy_index(values: list[float], epsilon: float, rng: np.random.Generator) -> int:
+    """ε-greedy's choice: with probability ε a uniformly random index, otherwise the first
+    action not yet tried, or else the greedy one (the learners' hot paths call it directly)."""
+    if rng.random() < epsilon:
+        return int(rng.integers(len(values)))
+    untried = untried_index(values) if min(values) <= UNTRIED_LIMIT else None
+    return values.index(max(values)) if untried is None else untried
+
+
 class EpsilonGreedy:
     """With probability ε a uniformly random choice, otherwise an action not yet tried in
     this state, or else the greedy one."""
@@ -57,13 +66,8 @@ class EpsilonGreedy:
         self.epsilon = epsilon
 
     def pick(self, module: str, values: Sequence[float], rng: np.random.Generator) -> int:
-        if rng.random() < self.epsilon:
-            return int(rng.integers(len(values)))
-        if min(values) <= UNTRIED_LIMIT:
-            for i, value in enumerate(values):
-                if LOOPING_LIMIT < value <= UNTRIED_LIMIT:
-                    return i
-        return greedy_index(values)
+        chosen = values if isinstance(values, list) else list(values)
+        return epsilon_greedy_index(chosen, self.epsilon, rng)
 
     def subtask_ended(self, module: str) -> None:
         """ε-greedy keeps no per-module schedule."""

@@ -13,7 +13,12 @@ import numpy as np
 
 from taskhier.core.hierarchy import Hierarchy
 from taskhier.execution.instance import Instance
-from taskhier.learning.exploration import EpsilonGreedy, Exploration, greedy_index, untried_index
+from taskhier.learning.exploration import (
+    EpsilonGreedy,
+    Exploration,
+    epsilon_greedy_index,
+    greedy_index,
+)
 from taskhier.learning.graph import ActionRef, Context, compile_graph, is_learned
 from taskhier.learning.problem import Problem
 from taskhier.learning.rates import TABLED, Rate
@@ -109,12 +114,7 @@ class FlatQLearner:
         if self._flushing:
             index = greedy_index(ranked)
         elif type(exploration) is EpsilonGreedy:
-            rng = self.rng
-            if rng.random() < exploration.epsilon:
-                index = int(rng.integers(len(ranked)))
-            else:
-                untried = untried_index(ranked) if min(ranked) <= UNTRIED_LIMIT else None
-                index = ranked.index(max(ranked)) if untried is None else untried
+            index = epsilon_greedy_index(ranked, exploration.epsilon, self.rng)
             self._last = (values, visits, index, state)
         else:
             index = exploration.pick("flat", ranked, self.rng)

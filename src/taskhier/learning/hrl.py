@@ -31,8 +31,8 @@ from taskhier.execution.instance import Instance
 from taskhier.learning.exploration import (
     EpsilonGreedy,
     Exploration,
+    epsilon_greedy_index,
     greedy_index,
-    untried_index,
 )
 from taskhier.learning.graph import ActionRef, Call, Context, Node, compile_graph, is_learned
 from taskhier.learning.problem import NoAbstraction, Problem
@@ -524,23 +524,12 @@ class HierarchicalLearner(EngineLearner):
         if refs is not actions:
             values = self._internal_values(call, actions, state)
         exploration = self.exploration
-        if type(exploration) is EpsilonGreedy:  # its `pick`, written out
-            rng = self.rng
-            if rng.random() < exploration.epsilon:
-                index = int(rng.integers(len(values)))
-            else:
-                untried = untried_index(values) if min(values) <= UNTRIED_LIMIT else None
-                index = values.index(max(values)) if untried is None else untried
+        if type(exploration) is EpsilonGreedy:
+            index = epsilon_greedy_index(values, exploration.epsilon, self.rng)
         else:
             index = exploration.pick(node.name, values, self.rng)
         ref = actions[index]
-        slot.pending = ref
-        slot.pending_state = state
-        slot.pending_sensors = self.sensors
-        slot.seq = [state]
-        slot.tick = self.tick
-        slot.exit_taken = False
-        slot.interrupted = False
+        slot.start(ref, state, self.sensors, self.tick)
         self.acting.append(slot)
         return ref.action
 
@@ -565,13 +554,7 @@ class HierarchicalLearner(EngineLearner):
             else:
                 self.shut(kid)
         slot.continuing = ()
-        slot.pending = ref
-        slot.pending_state = state
-        slot.pending_sensors = self.sensors
-        slot.seq = [state]
-        slot.tick = self.tick
-        slot.exit_taken = False
-        slot.interrupted = False
+        slot.start(ref, state, self.sensors, self.tick)
         if ref.call is not None:
             child = slot.kids[ref.pos][0]
             self.open_slot(child, ref.call, False)
@@ -721,8 +704,9 @@ class HierarchicalLearner(EngineLearner):
             above.version += 1
 
     def _exit_action_holds(self, call: Call, state: Any) -> bool:
-        """Whether an exit with an exit action holds for the call in `state`."""
-        ex = call.node.exit_in(call.context, state)
+        """Whether an exit with an exit action holds for the call in `state`, the current
+        view's (the call's options in it have just been asked, so it is usually kept)."""
+        ex = call.exit if call.exit_view == self.view else self._exit(call, state)
         return ex is not None and ex.action is not None
 
     def _learn(

@@ -101,6 +101,16 @@ class Slot:
         self.continuing: tuple[Slot, ...] = ()
         self.channel: str | None = None
 
+    def start(self, ref: ActionRef, state: Any, sensors: Mapping[str, Any], tick: int) -> None:
+        """Note `ref` as the action started now, in `state` under `sensors`."""
+        self.pending = ref
+        self.pending_state = state
+        self.pending_sensors = sensors
+        self.seq = [state]
+        self.tick = tick
+        self.exit_taken = False
+        self.interrupted = False
+
 
 class EngineLearner(ABC):
     """Episodes of a learner whose hierarchy runs in its own engine (see the module doc)."""
