@@ -12,7 +12,14 @@ from taskhier.domains.soccer.nao.getup import getup_trajectory
 from taskhier.domains.soccer.nao.keyframes import interpolate
 from taskhier.domains.soccer.nao.kinematics import HIP_OFFSET_Y, leg_ik
 from taskhier.domains.soccer.nao.sway import SLIP, STEP_CYCLE
-from taskhier.domains.soccer.sim.body import FSR_MAX, GETUP_MIN_FRACTION, WEIGHT, RobotBody
+from taskhier.domains.soccer.sim.body import (
+    FSR_LEFT,
+    FSR_MAX,
+    FSR_RIGHT,
+    GETUP_MIN_FRACTION,
+    WEIGHT,
+    RobotBody,
+)
 from taskhier.domains.soccer.sim.joints import JointState
 
 DT = 0.01
@@ -406,6 +413,41 @@ def test_foot_sensors_follow_the_stance_foot_while_walking() -> None:
     assert seen["L"] > 10 and seen["R"] > 10
 
 
+def _sensors_from_loads(body: RobotBody) -> dict[str, tuple[float, ...]]:
+    """The foot sensors as the body's docstring defines them, from its public foot loads and
+    COP: bilinear in the COP over each foot's sensor rectangle, each reading in 0–FSR_MAX."""
+    out: dict[str, tuple[float, ...]] = {}
+    for leg, load, pos in zip(("L", "R"), body.foot_loads(), (FSR_LEFT, FSR_RIGHT), strict=True):
+        if load <= 0.0:
+            out[leg] = (0.0, 0.0, 0.0, 0.0)
+            continue
+        px, py = body.cop_relative(leg)  # type: ignore[arg-type]
+        x_rear = 0.5 * (pos["RL"][0] + pos["RR"][0])
+        x_span = 0.5 * (pos["FL"][0] + pos["FR"][0]) - x_rear
+        u = min(1.0, max(0.0, (px - x_rear) / x_span))
+        vf = min(1.0, max(0.0, (py - pos["FR"][1]) / (pos["FL"][1] - pos["FR"][1])))
+        vr = min(1.0, max(0.0, (py - pos["RR"][1]) / (pos["RL"][1] - pos["RR"][1])))
+        raw = (u * vf, u * (1.0 - vf), (1.0 - u) * vr, (1.0 - u) * (1.0 - vr))
+        out[leg] = tuple(min(FSR_MAX, max(0.0, load * w)) for w in raw)
+    return out
+
+
+def test_foot_sensors_are_the_loads_spread_by_the_cop_even_after_the_body_is_moved() -> None:
+    body, js = standing()
+    walk = Walk()
+    checked = 0
+    for tick in range(600):
+        js.command(walk.tick(DT, 0.05, 0.01, 0.1))
+        body.step(DT, js)
+        if tick % 50 == 10:
+            body.slide(0.01, -0.02)  # a contact between the step and the frame
+        elif tick % 50 == 30:
+            body.carry(body.x + 0.1, body.y, body.theta + 0.5)
+        assert body.foot_sensors() == _sensors_from_loads(body)
+        checked += body.support == "both"
+    assert checked > 20, "double support seen"
+
+
 # --- determinism ---------------------------------------------------------------------------
 
 
@@ -413,7 +455,7 @@ def test_two_identical_runs_are_identical() -> None:
     def run() -> list[tuple[float, ...]]:
         body, js = standing()
         walk = Walk()
-        out = []
+        out: list[tuple[float, ...]] = []
         for i in range(600):
             turn = 0.2 if i > 300 else 0.0
             js.command(walk.tick(DT, 0.05, 0.01, turn))
@@ -468,12 +510,13 @@ def test_the_feet_follow_the_body_wherever_it_is_moved() -> None:
             for fx, fy, fyaw in (stance[0:3], stance[3:6])
         )
 
-    for move, stance in (
+    moves: tuple[tuple[Callable[[], object], tuple[float, ...]], ...] = (
         (lambda: None, (lx, ly, lyaw, rx, ry, ryaw)),
         (lambda: body.slide(0.1, -0.05), (lx, ly, lyaw, rx, ry, ryaw)),
         (lambda: body.carry(1.0, 0.5, 1.0), (lx, ly, lyaw, rx, ry, ryaw)),
         (lambda: body.place(-1.0, 0.2, -2.0), under_hips),
-    ):
+    )
+    for move, stance in moves:
         move()
         assert body.feet() == expected(stance)
         assert (body.foot_pose("L"), body.foot_pose("R")) == expected(stance)

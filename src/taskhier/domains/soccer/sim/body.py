@@ -73,7 +73,7 @@ import numpy as np
 
 from taskhier.domains.soccer.nao.fall import FallSide
 from taskhier.domains.soccer.nao.getup import GETUP_BACK, GETUP_FRONT
-from taskhier.domains.soccer.nao.joints import HIGH, INDEX, JOINTS, LOW, FloatArray
+from taskhier.domains.soccer.nao.joints import HIGH, JOINTS, LOW, FloatArray
 from taskhier.domains.soccer.nao.keyframes import Keyframes
 from taskhier.domains.soccer.nao.kinematics import HIP_OFFSET_Y, LEG_LENGTH, Leg
 from taskhier.domains.soccer.nao.support import load_share, support_motion
@@ -122,9 +122,12 @@ COLLIDE_KICK: Final = 0.5
 GETUP_TOLERANCE: Final = 0.15
 GETUP_MIN_FRACTION: Final = 0.8
 
-_I_HYP: Final = INDEX["LHipYawPitch"]
 #: World ``(x, y, yaw)`` of the left and the right foot.
 FeetPoses = tuple[tuple[float, float, float], tuple[float, float, float]]
+
+_W2: Final = SWAY_OMEGA * SWAY_OMEGA
+_Z2W: Final = 2.0 * SWAY_DAMPING * SWAY_OMEGA
+_NO_FORCE: Final = (0.0, 0.0, 0.0, 0.0)
 
 _HALF_X: Final = SOLE_LENGTH / 2.0 + FALL_MARGIN
 _HALF_Y: Final = SOLE_WIDTH / 2.0 + FALL_MARGIN
@@ -163,7 +166,7 @@ def _clip_slab(lo: float, hi: float, p: float, d: float, half: float) -> tuple[f
 
 
 def _fsr_grid(pos: dict[str, tuple[float, float]]) -> tuple[float, ...]:
-    """The numbers :meth:`RobotBody._foot_fsr` interpolates with, for one foot's sensors:
+    """The numbers :func:`_readings` interpolates with, for one foot's sensors:
     the rear row's x and the rows' spacing, then each row's right sensor's y and width."""
     fl, fr, rl, rr = pos["FL"], pos["FR"], pos["RL"], pos["RR"]
     x_front = 0.5 * (fl[0] + fr[0])
@@ -175,16 +178,52 @@ _FSR_GRID_LEFT: Final = _fsr_grid(FSR_LEFT)
 _FSR_GRID_RIGHT: Final = _fsr_grid(FSR_RIGHT)
 
 
+def _foot_trig(left_yaw: float, right_yaw: float) -> tuple[float, float, float, float]:
+    """Cosine and sine of the left and the right foot's world yaw: the support test and the
+    foot sensors turn into both feet's frames each tick."""
+    return math.cos(left_yaw), math.sin(left_yaw), math.cos(right_yaw), math.sin(right_yaw)
+
+
+def _readings(
+    load: float, dx: float, dy: float, c: float, s: float, grid: tuple[float, ...]
+) -> tuple[float, float, float, float]:
+    """One foot's four force readings for ``load`` N with the COP ``(dx, dy)`` from its ankle
+    in the world frame, the foot yawed by ``atan2(s, c)``: the COP in the foot's frame
+    (clamped to the sensor rectangle) interpolated bilinearly over the sensors of ``grid``."""
+    if load <= 0.0:
+        return _NO_FORCE
+    px = c * dx + s * dy
+    py = -s * dx + c * dy
+    x_rear, x_span, fr_y, front_span, rr_y, rear_span = grid
+    u = (px - x_rear) / x_span
+    u = u if u > 0.0 else 0.0
+    u = u if u < 1.0 else 1.0
+    vf = (py - fr_y) / front_span
+    vf = vf if vf > 0.0 else 0.0
+    vf = vf if vf < 1.0 else 1.0
+    vr = (py - rr_y) / rear_span
+    vr = vr if vr > 0.0 else 0.0
+    vr = vr if vr < 1.0 else 1.0
+    fl = load * (u * vf)
+    fr = load * (u * (1.0 - vf))
+    rl = load * ((1.0 - u) * vr)
+    rr = load * ((1.0 - u) * (1.0 - vr))
+    fl = fl if fl > 0.0 else 0.0
+    fr = fr if fr > 0.0 else 0.0
+    rl = rl if rl > 0.0 else 0.0
+    rr = rr if rr > 0.0 else 0.0
+    return (
+        fl if fl < FSR_MAX else FSR_MAX,
+        fr if fr < FSR_MAX else FSR_MAX,
+        rl if rl < FSR_MAX else FSR_MAX,
+        rr if rr < FSR_MAX else FSR_MAX,
+    )
+
+
 def _unit(v: float) -> float:
     """``min(1.0, max(0.0, v))`` without the two calls (the same result, NaN included)."""
     v = v if v > 0.0 else 0.0
     return v if v < 1.0 else 1.0
-
-
-def _fsr(v: float) -> float:
-    """``min(FSR_MAX, max(0.0, v))``: a force sensor's range."""
-    v = v if v > 0.0 else 0.0
-    return v if v < FSR_MAX else FSR_MAX
 
 
 class RobotBody:
@@ -205,6 +244,7 @@ class RobotBody:
         "_fall_t",
         "_feet",
         "_feet_key",
+        "_foot_trig",
         "_getup_k",
         "_getup_t1",
         "_prev",
@@ -242,6 +282,7 @@ class RobotBody:
         self._prev: tuple[float, float, float, float, float, float] | None = None
         self._feet: FeetPoses = ((0.0, 0.0, 0.0), (0.0, 0.0, 0.0))
         self._feet_key: tuple[float, float, float, object] | None = None
+        self._foot_trig = (1.0, 0.0, 1.0, 0.0)
         self._fall_t = 0.0
         self._getup_k = 0
         self._getup_t1 = 0.0
@@ -340,10 +381,8 @@ class RobotBody:
         if self.fallen is not None:
             self._step_fallen(dt, joints.angles)
             return
-        a = joints.angle_list()
         stance = joints.stance()
-        lx, ly, _, rx, ry, _, lh, rh = stance
-        hyp = a[_I_HYP]
+        lx, ly, lyaw, rx, ry, ryaw, lh, rh = stance
         wl = load_share(lh, rh)
         self.load_left = wl
         self.height = wl * lh + (1.0 - wl) * rh
@@ -363,14 +402,22 @@ class RobotBody:
             elif th < -math.pi:
                 th += 2.0 * math.pi
             self.theta = th
-        self._prev = stance[:6]
+        prev = self._prev = stance[:6]
+        # Where the feet are now: worked out here once, for the support test below and for
+        # everything that asks later in the tick (the world, the ball, the foot sensors).
+        x = self.x
+        y = self.y
+        c = math.cos(th)
+        s = math.sin(th)
+        left_foot = (x + c * lx - s * ly, y + s * lx + c * ly, th + lyaw)
+        right_foot = (x + c * rx - s * ry, y + s * rx + c * ry, th + ryaw)
+        self._feet = (left_foot, right_foot)
+        self._feet_key = (x, y, th, prev)
+        trig = self._foot_trig = _foot_trig(left_foot[2], right_foot[2])
 
         # COP: damped second-order follower of the pelvis ground point.
-        w = SWAY_OMEGA
-        z2w = 2.0 * SWAY_DAMPING * w
-        w2 = w * w
-        ax = w2 * (self.x - self.cop_x) - z2w * self._cop_vx
-        ay = w2 * (self.y - self.cop_y) - z2w * self._cop_vy
+        ax = _W2 * (x - self.cop_x) - _Z2W * self._cop_vx
+        ay = _W2 * (y - self.cop_y) - _Z2W * self._cop_vy
         self._cop_vx += ax * dt
         self._cop_vy += ay * dt
         self.cop_x += self._cop_vx * dt
@@ -378,38 +425,41 @@ class RobotBody:
         self._acc_x = ax
         self._acc_y = ay
 
-        side = self._outside_support(th, hyp, lx, ly, rx, ry, wl)
+        side = self._outside_support(c, s, left_foot, right_foot, trig, wl)
         if side is not None:
             self.fall(side, "cop")
 
     def _outside_support(
-        self, th: float, hyp: float, lx: float, ly: float, rx: float, ry: float, wl: float
+        self,
+        c: float,
+        s: float,
+        left_foot: tuple[float, float, float],
+        right_foot: tuple[float, float, float],
+        trig: tuple[float, float, float, float],
+        wl: float,
     ) -> FallSide | None:
-        """``None`` if the COP is inside the support polygon (+ margin), else the fall side."""
-        c = math.cos(th)
-        s = math.sin(th)
-        bx = self.x
-        by = self.y
+        """``None`` if the COP is inside the support polygon (+ margin), else the fall side;
+        ``c``, ``s``: the heading's cosine and sine; ``trig``: the feet's (:func:`_foot_trig`)."""
         cx0, cy0 = SOLE_CENTRE
-        lcx = lcy = rcx = rcy = 0.0
-        yaw_l = yaw_r = th
-        if wl > 0.0:
-            yaw_l = th - hyp
-            cl, sl = math.cos(yaw_l), math.sin(yaw_l)
-            lcx = bx + c * lx - s * ly + cl * cx0 - sl * cy0
-            lcy = by + s * lx + c * ly + sl * cx0 + cl * cy0
-        if wl < 1.0:
-            yaw_r = th + hyp
-            cr, sr = math.cos(yaw_r), math.sin(yaw_r)
-            rcx = bx + c * rx - s * ry + cr * cx0 + sr * cy0
-            rcy = by + s * rx + c * ry + sr * cx0 - cr * cy0
+        cl, sl, cr, sr = trig
         if wl >= 1.0:
-            ax, ay, ex, ey, yaw = lcx, lcy, 0.0, 0.0, yaw_l
+            ax = left_foot[0] + cl * cx0 - sl * cy0
+            ay = left_foot[1] + sl * cx0 + cl * cy0
+            ex = ey = 0.0
+            cy_, sy_ = cl, sl
         elif wl <= 0.0:
-            ax, ay, ex, ey, yaw = rcx, rcy, 0.0, 0.0, yaw_r
+            ax = right_foot[0] + cr * cx0 + sr * cy0
+            ay = right_foot[1] + sr * cx0 - cr * cy0
+            ex = ey = 0.0
+            cy_, sy_ = cr, sr
         else:
-            ax, ay, ex, ey, yaw = rcx, rcy, lcx - rcx, lcy - rcy, th
-        cy_, sy_ = math.cos(yaw), math.sin(yaw)
+            lcx = left_foot[0] + cl * cx0 - sl * cy0
+            lcy = left_foot[1] + sl * cx0 + cl * cy0
+            ax = right_foot[0] + cr * cx0 + sr * cy0
+            ay = right_foot[1] + sr * cx0 - cr * cy0
+            ex = lcx - ax
+            ey = lcy - ay
+            cy_, sy_ = c, s
         px = self.cop_x - ax
         py = self.cop_y - ay
         u = cy_ * px + sy_ * py
@@ -501,6 +551,7 @@ class RobotBody:
         )
         self._feet_key = (x, y, theta, self._prev)
         self._feet = feet
+        self._foot_trig = _foot_trig(feet[0][2], feet[1][2])
         return feet
 
     def cop_relative(self, leg: Leg) -> tuple[float, float]:
@@ -529,28 +580,23 @@ class RobotBody:
 
     def foot_sensors(self) -> dict[str, tuple[float, float, float, float]]:
         """Force sensor readings (N): ``{"L": (FL, FR, RL, RR), "R": (FL, FR, RL, RR)}``."""
-        load_l, load_r = self.foot_loads()
+        if self.fallen is not None:
+            return {"L": _NO_FORCE, "R": _NO_FORCE}
+        (lx, ly, _), (rx, ry, _) = self.feet()
+        cl, sl, cr, sr = self._foot_trig
+        cop_x = self.cop_x
+        cop_y = self.cop_y
+        wl = self.load_left
+        if 0.0 < wl < 1.0:  # as foot_loads() splits the weight
+            ex = lx - rx
+            ey = ly - ry
+            n = ex * ex + ey * ey
+            lam = 0.5 if n <= 0.0 else ((cop_x - rx) * ex + (cop_y - ry) * ey) / n
+            wl = _unit(lam)
         return {
-            "L": self._foot_fsr("L", load_l, _FSR_GRID_LEFT),
-            "R": self._foot_fsr("R", load_r, _FSR_GRID_RIGHT),
+            "L": _readings(WEIGHT * wl, cop_x - lx, cop_y - ly, cl, sl, _FSR_GRID_LEFT),
+            "R": _readings(WEIGHT * (1.0 - wl), cop_x - rx, cop_y - ry, cr, sr, _FSR_GRID_RIGHT),
         }
-
-    def _foot_fsr(
-        self, leg: Leg, load: float, grid: tuple[float, ...]
-    ) -> tuple[float, float, float, float]:
-        if load <= 0.0:
-            return 0.0, 0.0, 0.0, 0.0
-        px, py = self.cop_relative(leg)
-        x_rear, x_span, fr_y, front_span, rr_y, rear_span = grid
-        u = _unit((px - x_rear) / x_span)
-        vf = _unit((py - fr_y) / front_span)
-        vr = _unit((py - rr_y) / rear_span)
-        return (
-            _fsr(load * (u * vf)),
-            _fsr(load * (u * (1.0 - vf))),
-            _fsr(load * ((1.0 - u) * vr)),
-            _fsr(load * ((1.0 - u) * (1.0 - vr))),
-        )
 
     def imu(self) -> tuple[float, float, float, float, float]:
         """``(roll, pitch, acc_x, acc_y, acc_z)``: torso angles (rad) and accelerometer (m/s²).
