@@ -38,7 +38,7 @@ line intersections by shape, and the centre circle.
 from __future__ import annotations
 
 import math
-from collections.abc import Callable, Iterable, Iterator
+from collections.abc import Iterable, Iterator
 from typing import Any, Literal, NamedTuple, Protocol
 
 import numpy as np
@@ -219,7 +219,13 @@ class Localiser:
         self._index_landmarks(field)
         self._lines = field.distance_map if field.lines or field.circle_radius else None
         self._summary_memo: tuple[Any, ...] | None = None
-        self._trig: tuple[tuple[FloatArray, FloatArray, FloatArray], ...] = ()
+        self._trig: tuple[tuple[FloatArray, FloatArray], ...] = ()
+        self._scratch_rows: FloatArray = np.empty((4, self.n))
+        self._scratch_trig: FloatArray = np.empty((2, self.n))
+        self._scratch_angles: FloatArray = np.empty(self.n)
+        self._scratch_means: FloatArray = np.empty((4, 1))
+        centre = self._centre or (0.0, 0.0)
+        self._doubled_centre: FloatArray = np.array([[2 * centre[0]], [2 * centre[1]]])
         self._unmirrored: tuple[FloatArray, FloatArray] | None = None
         self._split: tuple[FloatArray, FloatArray, FloatArray, FloatArray, FloatArray] | None = None
         self.reset()
@@ -437,16 +443,23 @@ class Localiser:
         self._mirror = mirror
 
     def _cos_sin(self, theta: FloatArray) -> tuple[FloatArray, FloatArray]:
-        """``cos`` and ``sin`` of the headings ``theta``, kept for the last two arrays asked
-        (the filter replaces its arrays and never changes them in place): between two frames
-        motion, measurement and the summaries ask for the particles' headings again and
-        again, and for the moved ones of a summary."""
+        """``cos`` and ``sin`` of the headings ``theta`` (rows of :meth:`_trig_rows`)."""
+        trig = self._trig_rows(theta)
+        return trig[0], trig[1]
+
+    def _trig_rows(self, theta: FloatArray) -> FloatArray:
+        """``cos`` and ``sin`` of the headings ``theta`` as the rows of one (2, N) array, kept
+        for the last two arrays asked (the filter replaces its arrays and never changes them
+        in place): between two frames motion, measurement and the summaries ask for the
+        particles' headings again and again."""
         for kept in self._trig:
             if kept[0] is theta:
-                return kept[1], kept[2]
-        c, s = np.cos(theta), np.sin(theta)
-        self._trig = ((theta, c, s), self._trig[0]) if self._trig else ((theta, c, s),)
-        return c, s
+                return kept[1]
+        trig = np.empty((2, len(theta)))
+        np.cos(theta, trig[0])
+        np.sin(theta, trig[1])
+        self._trig = ((theta, trig), self._trig[0]) if self._trig else ((theta, trig),)
+        return trig
 
     def _one_minus(self, mirror: FloatArray) -> FloatArray:
         """``1 - mirror``, kept for the last mirror array asked."""
@@ -685,26 +698,70 @@ class Localiser:
             result = self._summary_by_moments(x, y, theta, w, mirror, pending)
             self._summary_memo = (*key, result)
             return result
-        x, y, theta = _moved(x, y, theta, pending, self._cos_sin)
-        cos, sin = self._cos_sin(theta)
-        if self._centre is None:
-            mx, my = float(w @ x), float(w @ y)
-            s, c = float(w @ sin), float(w @ cos)
-            var = float(w @ ((x - mx) ** 2 + (y - my) ** 2))
-        else:
-            cx, cy = self._centre
-            here, there, signed = self._weight_split(w, mirror)
-            mirror_x = 2 * cx - x
-            mirror_y = 2 * cy - y
-            mx = float(here @ x) + float(there @ mirror_x)
-            my = float(here @ y) + float(there @ mirror_y)
-            s, c = float(signed @ sin), float(signed @ cos)
-            var = float(here @ ((x - mx) ** 2 + (y - my) ** 2))
-            var += float(there @ ((mirror_x - mx) ** 2 + (mirror_y - my) ** 2))
-        heading_spread = math.sqrt(-2.0 * math.log(min(1.0, max(math.hypot(s, c), 1e-300))))
-        result = mx, my, math.atan2(s, c), math.sqrt(max(0.0, var)), heading_spread
+        result = self._summary_exact(x, y, theta, w, mirror, pending)
         self._summary_memo = (*key, result)
         return result
+
+    def _summary_exact(
+        self,
+        x: FloatArray,
+        y: FloatArray,
+        theta: FloatArray,
+        w: FloatArray,
+        mirror: FloatArray,
+        pending: tuple[float, float, float, float, float],
+    ) -> tuple[float, float, float, float, float]:
+        """:meth:`_summary_of` by moving every particle: the same operations on the same
+        values as moving x, y and the heading one array at a time (so the same bits), but on
+        rows of a few scratch arrays, in about half as many numpy calls. Rows 0-1 of the
+        scratch hold the moved positions, rows 2-3 their mirror images."""
+        rows = self._scratch_rows
+        dx, dy, dtheta, _, _ = pending
+        if dx or dy or dtheta:
+            trig = self._trig_rows(theta)
+            np.multiply(trig, dx, rows[:2])
+            rows[0] += x
+            rows[1] += y
+            turn = trig[::-1] * dy
+            rows[0] -= turn[0]
+            rows[1] += turn[1]
+            headings = self._scratch_angles
+            np.add(theta, dtheta, headings)
+            headings += math.pi
+            np.remainder(headings, 2.0 * math.pi, headings)
+            headings -= math.pi
+            trig = self._scratch_trig
+            np.cos(headings, trig[0])
+            np.sin(headings, trig[1])
+        else:
+            rows[0] = x
+            rows[1] = y
+            trig = self._trig_rows(theta)
+        dot = np.dot
+        if self._centre is None:
+            mx, my = float(dot(w, rows[0])), float(dot(w, rows[1]))
+            s, c = float(dot(w, trig[1])), float(dot(w, trig[0]))
+            gaps = rows[:2]
+            gaps[0] -= mx
+            gaps[1] -= my
+            gaps *= gaps
+            var = float(dot(w, gaps[0] + gaps[1]))
+        else:
+            np.subtract(self._doubled_centre, rows[:2], rows[2:])
+            here, there, signed = self._weight_split(w, mirror)
+            mx = float(dot(here, rows[0])) + float(dot(there, rows[2]))
+            my = float(dot(here, rows[1])) + float(dot(there, rows[3]))
+            s, c = float(dot(signed, trig[1])), float(dot(signed, trig[0]))
+            means = self._scratch_means
+            means[:, 0] = (mx, my, mx, my)
+            rows -= means
+            rows *= rows
+            rows[0] += rows[1]
+            rows[2] += rows[3]
+            var = float(dot(here, rows[0]))
+            var += float(dot(there, rows[2]))
+        heading_spread = math.sqrt(-2.0 * math.log(min(1.0, max(math.hypot(s, c), 1e-300))))
+        return mx, my, math.atan2(s, c), math.sqrt(max(0.0, var)), heading_spread
 
     def _belief_moments(
         self, x: FloatArray, y: FloatArray, theta: FloatArray, w: FloatArray, mirror: FloatArray
@@ -935,14 +992,12 @@ def _moved(
     y: FloatArray,
     theta: FloatArray,
     pending: tuple[float, float, float, float, float],
-    cos_sin: Callable[[FloatArray], tuple[FloatArray, FloatArray]] | None = None,
 ) -> tuple[FloatArray, FloatArray, FloatArray]:
-    """The particles moved by the pending motion, noise-free (``cos_sin`` of the headings
-    from a cache, if given)."""
+    """The particles moved by the pending motion, noise-free."""
     dx, dy, dtheta, _, _ = pending
     if not (dx or dy or dtheta):
         return x, y, theta
-    c, s = (np.cos(theta), np.sin(theta)) if cos_sin is None else cos_sin(theta)
+    c, s = np.cos(theta), np.sin(theta)
     return x + c * dx - s * dy, y + s * dx + c * dy, _wrap(theta + dtheta)
 
 
