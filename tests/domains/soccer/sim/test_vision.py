@@ -196,18 +196,23 @@ def test_false_detections_come_at_the_set_rate() -> None:
 def visible_line_points_brute_force(
     eyes: Vision,
     view: CameraPose,
+    tilts: tuple[float, ...],
     features: FieldFeatures,
     reach: float,
     blockers: list[tuple[float, float, float, float]],
 ) -> list[int]:
-    """Which line points are in the top camera's image and not behind a robot, testing every
-    robot against every point (what the vision's occlusion test means, without its skips)."""
+    """Which line points are in the image of one of ``tilts`` and not behind a robot, testing
+    every robot against every point (what the vision's occlusion test means, without its
+    skips)."""
     cam = eyes.camera
     look = view.heading + view.head_yaw
     half = cam.vertical_fov / 2
-    low, high = view.pitch + cam.tilts[0] - half, view.pitch + cam.tilts[0] + half
-    near = view.height / math.tan(high)
-    far = view.height / math.tan(low) if low > 0.0 else math.inf
+    bands = []
+    for tilt in tilts:
+        low, high = view.pitch + tilt - half, view.pitch + tilt + half
+        if low < math.pi / 2 and high > 0.0:
+            near = view.height / math.tan(high) if high < math.pi / 2 else 0.0
+            bands.append((near, view.height / math.tan(low) if low > 0.0 else math.inf))
     out = []
     for i, (px, py) in enumerate(zip(features.line_x, features.line_y, strict=True)):
         dx, dy = px - view.x, py - view.y
@@ -216,7 +221,7 @@ def visible_line_points_brute_force(
             cam.horizontal_fov / 2
         ):
             continue
-        if not near <= d <= far:
+        if not any(near <= d <= far for near, far in bands):
             continue
         hidden = False
         for bd, bb, width, _ in blockers:
@@ -230,19 +235,26 @@ def visible_line_points_brute_force(
 
 def test_line_points_hidden_by_robots_are_those_behind_one_whoever_is_skipped() -> None:
     # Robots clear of the image, or beyond every line point, skip the occlusion test; the
-    # points left must be exactly those a test of every robot against every point leaves.
+    # points left must be exactly those a test of every robot against every point leaves,
+    # through one camera or both, with the distances the points are at.
     eyes = vision()
     features = FieldFeatures.of(DEFAULT_FIELD)
     rng = np.random.default_rng(5)
     hidden_some = 0
-    for _ in range(200):
+    for trial in range(300):
         x, y, heading = rng.uniform(-3, 3), rng.uniform(-2, 2), rng.uniform(-math.pi, math.pi)
-        view = CameraPose(x, y, heading, rng.uniform(-1.5, 1.5), 0.35, 0.48)
+        pitch = rng.uniform(-0.2, 0.8)
+        view = CameraPose(x, y, heading, rng.uniform(-1.5, 1.5), pitch, 0.48)
+        tilts = eyes.camera.tilts if trial % 3 == 0 else (eyes.camera.tilts[trial % 2],)
         robots = [(x + rng.uniform(-3, 3), y + rng.uniform(-3, 3)) for _ in range(5)]
         blockers = eyes._blockers(view, robots)
-        found, _ = eyes._ground_points(view, (eyes.camera.tilts[0],), blockers, features, 2.5)
-        expected = visible_line_points_brute_force(eyes, view, features, 2.5, blockers)
-        assert found.tolist() == expected
-        unblocked, _ = eyes._ground_points(view, (eyes.camera.tilts[0],), [], features, 2.5)
+        found, distances = eyes._ground_points(view, tilts, blockers, features, 2.5)
+        expected = visible_line_points_brute_force(eyes, view, tilts, features, 2.5, blockers)
+        assert found == expected
+        assert distances == pytest.approx(
+            [math.hypot(features.line_x[i] - x, features.line_y[i] - y) for i in found],
+            abs=1e-12,
+        )
+        unblocked, _ = eyes._ground_points(view, tilts, [], features, 2.5)
         hidden_some += len(unblocked) > len(found)
     assert hidden_some > 10

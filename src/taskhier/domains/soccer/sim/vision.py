@@ -33,6 +33,7 @@ heading.
 
 from __future__ import annotations
 
+import bisect
 import math
 from collections.abc import Sequence
 from dataclasses import dataclass, field
@@ -149,6 +150,13 @@ class FieldFeatures:
     circle_y: FloatArray
     corners: tuple[tuple[float, float, str], ...]
     circle_radius: float
+    #: ``line_x`` and ``line_y`` as Python floats, for the point-by-point tests.
+    points_x: tuple[float, ...] = field(init=False, repr=False, compare=False)
+    points_y: tuple[float, ...] = field(init=False, repr=False, compare=False)
+
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "points_x", tuple(self.line_x.tolist()))
+        object.__setattr__(self, "points_y", tuple(self.line_y.tolist()))
 
     @staticmethod
     def of(geometry: FieldGeometry, spacing: float = LINE_SPACING) -> FieldFeatures:
@@ -411,17 +419,18 @@ class Vision:
             reach = max(reach, ranges["circle"] + features.circle_radius)
         visible, d = self._ground_points(view, tilts, blockers, features, reach)
         circle_from = len(features.line_x) - len(features.circle_x)
-        if centre <= ranges["circle"] and int((visible >= circle_from).sum()) >= CIRCLE_MIN_POINTS:
+        circle_seen = len(visible) - bisect.bisect_left(visible, circle_from)
+        if centre <= ranges["circle"] and circle_seen >= CIRCLE_MIN_POINTS:
             bearing = _wrap(math.atan2(-view.y, -view.x) - view.heading)
             self._measure_feature(seen, "circle", "", centre, bearing)
-        near = d <= line_range
-        picked = visible[near]
-        distances = d[near]
-        if len(picked) > MAX_LINE_POINTS:
-            chosen = np.sort(self.rng.choice(len(picked), MAX_LINE_POINTS, replace=False))
-            picked, distances = picked[chosen], distances[chosen]
-        xs, ys = features.line_x, features.line_y
-        for i, distance in zip(picked.tolist(), distances.tolist(), strict=True):
+        near = [
+            (i, distance) for i, distance in zip(visible, d, strict=True) if distance <= line_range
+        ]
+        if len(near) > MAX_LINE_POINTS:
+            chosen = np.sort(self.rng.choice(len(near), MAX_LINE_POINTS, replace=False))
+            near = [near[j] for j in chosen.tolist()]
+        xs, ys = features.points_x, features.points_y
+        for i, distance in near:
             bearing = _wrap(math.atan2(ys[i] - view.y, xs[i] - view.x) - view.heading)
             self._measure_feature(seen, "line", "", distance, bearing)
         for cx, cy, shape in features.corners:
@@ -441,43 +450,67 @@ class Vision:
         blockers: list[tuple[float, float, float, float]],
         features: FieldFeatures,
         reach: float,
-    ) -> tuple[npt.NDArray[np.intp], FloatArray]:
+    ) -> tuple[list[int], list[float]]:
         """The line points within ``reach`` that are in the image and not hidden (indices
         into the features' arrays, in order) and their distances. The image's edges are
-        tested as dot products and distance bands, which is what the angles mean."""
+        tested as dot products and distance bands, which is what the angles mean: over all
+        points at once; the robots in front then over the few points left, one by one with
+        the float operations the array test would do."""
         cam = self.camera
-        dx = features.line_x - view.x
-        dy = features.line_y - view.y
-        d = np.sqrt(dx * dx + dy * dy)
-        index = np.flatnonzero(d <= reach)
-        if not len(index):
-            return index, d[index]
-        dx, dy, d = dx[index], dy[index], d[index]
-        look = view.heading + view.head_yaw
-        mask = dx * math.cos(look) + dy * math.sin(look) >= d * math.cos(cam.horizontal_fov / 2)
         half = cam.vertical_fov / 2
         height = view.height
-        band = np.zeros_like(mask)
+        bands = []
         for tilt in tilts:
             low, high = view.pitch + tilt - half, view.pitch + tilt + half
             if low >= 0.5 * math.pi or high <= 0.0:
                 continue
             near = height / math.tan(high) if high < 0.5 * math.pi else 0.0
-            if low > 0.0:
-                band |= (d >= near) & (d <= height / math.tan(low))
-            else:
-                band |= d >= near
-        mask &= band
+            bands.append((near, height / math.tan(low) if low > 0.0 else math.inf))
+        if not bands:
+            return [], []
+        x, y = view.x, view.y
+        dx = features.line_x - x
+        dy = features.line_y - y
+        d = np.sqrt(dx * dx + dy * dy)
+        look = view.heading + view.head_yaw
         half_width = cam.horizontal_fov / 2
+        mask = dx * math.cos(look) + dy * math.sin(look) >= d * math.cos(half_width)
+        mask &= d <= reach
+        if len(bands) == 1:
+            near, far = bands[0]
+            mask &= d >= near
+            if far < math.inf:
+                mask &= d <= far
+        else:
+            band = np.zeros_like(mask)
+            for near, far in bands:
+                band |= (d >= near) & (d <= far)
+            mask &= band
+        visible: list[int] = np.flatnonzero(mask).tolist()
+        distances: list[float] = d[mask].tolist()
+        cones = []
         for bd, bb, width, _ in blockers:
             # A robot beyond every point, or whose cone misses the image's by more than any
-            # rounding, hides none of them: the test below would clear no bit of the mask.
+            # rounding, hides none of them: its test below would hide no point.
             if bd >= reach or abs(_wrap(bb - view.head_yaw)) > half_width + width + _CONE_SLACK:
                 continue
             direction = view.heading + bb
-            behind = dx * math.cos(direction) + dy * math.sin(direction) > d * math.cos(width)
-            mask &= ~((d > bd) & behind)
-        return index[mask], d[mask]
+            cones.append((bd, math.cos(direction), math.sin(direction), math.cos(width)))
+        if not cones or not visible:
+            return visible, distances
+        xs, ys = features.points_x, features.points_y
+        shown: list[int] = []
+        shown_distances: list[float] = []
+        for i, distance in zip(visible, distances, strict=True):
+            px = xs[i] - x
+            py = ys[i] - y
+            for bd, cos_b, sin_b, cos_w in cones:
+                if distance > bd and px * cos_b + py * sin_b > distance * cos_w:
+                    break
+            else:
+                shown.append(i)
+                shown_distances.append(distance)
+        return shown, shown_distances
 
     def _clutter(
         self, seen: list[Sighting], view: CameraPose, tilts: tuple[float, ...], lines: bool
