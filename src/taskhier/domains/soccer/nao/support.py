@@ -33,16 +33,24 @@ def support_motion(
     the ground: ``(forward, left, turn)`` in the pelvis frame of ``before``, each bearing foot
     counted by its share of the weight. The body moves by a slipping fraction of this; a
     robot's odometry estimates it from the same kinematics."""
+    # The two feet written out (no loop): the body and the odometry call this every tick.
     fwd = left = turn = 0.0
-    for offset, share in ((0, load_left), (3, 1.0 - load_left)):
-        if share <= 0.0:
-            continue
-        px, py, pyaw = before[offset], before[offset + 1], before[offset + 2]
-        fx, fy, fyaw = after[offset], after[offset + 1], after[offset + 2]
-        d_yaw = pyaw - fyaw
+    share = load_left
+    if share > 0.0:
+        fx, fy = after[0], after[1]
+        d_yaw = before[2] - after[2]
         c = math.cos(d_yaw)
         s = math.sin(d_yaw)
-        fwd += share * (px - (c * fx - s * fy))
-        left += share * (py - (s * fx + c * fy))
+        fwd += share * (before[0] - (c * fx - s * fy))
+        left += share * (before[1] - (s * fx + c * fy))
+        turn += share * d_yaw
+    share = 1.0 - load_left
+    if share > 0.0:
+        fx, fy = after[3], after[4]
+        d_yaw = before[5] - after[5]
+        c = math.cos(d_yaw)
+        s = math.sin(d_yaw)
+        fwd += share * (before[3] - (c * fx - s * fy))
+        left += share * (before[4] - (s * fx + c * fy))
         turn += share * d_yaw
     return fwd, left, turn
