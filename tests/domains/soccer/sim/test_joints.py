@@ -102,3 +102,33 @@ def test_readings_carry_the_kinematics_of_the_angles_they_read() -> None:
     assert js.readings().stance == leg_stance(js.as_dict()) != stance
     js.advance(0.01)
     assert js.angle_list() == js.angles.tolist()
+
+
+def test_each_servo_step_is_the_target_error_clipped_to_the_speed_limit_exactly() -> None:
+    rng = np.random.default_rng(3)
+    js = JointState()
+    expected = js.angles
+    for tick in range(200):
+        if tick % 7 == 0:
+            js.command(rng.uniform(LOW, HIGH))
+        dt = 0.01 if tick % 5 else 0.003
+        m = js.max_speed * dt
+        expected = expected + np.clip(js.targets - expected, -m, m)
+        js.advance(dt)
+        assert js.angle_list() == expected.tolist()  # the same floats, bit for bit
+
+
+def test_readings_from_an_earlier_tick_do_not_change_later() -> None:
+    js = JointState()
+    js.command({"LKneePitch": 1.0, "HeadYaw": 0.5})
+    js.advance(0.01)
+    readings = js.readings()
+    kept = dict(readings), list(readings.angles)
+    js.advance(0.01)
+    js.command({"LKneePitch": 0.0})
+    js.set({"HeadYaw": -0.5})
+    js.advance(0.01)
+    assert (dict(readings), list(readings.angles)) == kept
+    copy = js.angles
+    copy[:] = 0.0  # a copy: the servos are not changed through it
+    assert js.angle("HeadYaw") == -0.5

@@ -42,12 +42,14 @@ _RANGES: dict[str, tuple[int, float, float]] = {
 class JointState:
     """Measured joint angles that follow commanded targets at a limited speed.
 
-    ``angles`` and ``targets`` are float64 arrays of length 21 in :data:`JOINTS` order;
-    read them, but change them only through :meth:`command`, :meth:`advance` and :meth:`set`.
-    A joint that is never commanded keeps its last target.
+    ``angles`` and ``targets`` are float64 arrays of length 21 in :data:`JOINTS` order (copies:
+    change them only through :meth:`command`, :meth:`advance` and :meth:`set`). The servos
+    themselves work on lists of floats: 21 values are cheaper to step one by one in Python
+    than through numpy's per-call dispatch, with the same IEEE arithmetic. A joint that is
+    never commanded keeps its last target.
     """
 
-    __slots__ = ("_buf", "_list", "_stance", "angles", "clipped", "max_speed", "targets")
+    __slots__ = ("_angles", "_stance", "_targets", "clipped", "max_speed")
 
     def __init__(
         self,
@@ -58,17 +60,22 @@ class JointState:
         if not (max_speed > 0.0 and math.isfinite(max_speed)):
             raise ValueError(f"max_speed must be a positive finite number, got {max_speed!r}")
         self.max_speed = float(max_speed)
-        self.angles: FloatArray = np.zeros(N_JOINTS, dtype=np.float64)
-        self.targets: FloatArray = np.zeros(N_JOINTS, dtype=np.float64)
         self.clipped: Counter[str] = Counter()
-        self._buf: FloatArray = np.zeros(N_JOINTS, dtype=np.float64)
-        self._list: list[float] | None = None
+        self._angles: list[float] = np.clip(np.zeros(N_JOINTS), LOW, HIGH).tolist()
+        self._targets: list[float] = list(self._angles)
         self._stance: Stance | None = None
-        np.clip(self.angles, LOW, HIGH, out=self.angles)
         if initial is not None:
             self.set(initial)
-        else:
-            self.targets[:] = self.angles
+
+    @property
+    def angles(self) -> FloatArray:
+        """The measured angles (a new array)."""
+        return np.array(self._angles, dtype=np.float64)
+
+    @property
+    def targets(self) -> FloatArray:
+        """The targets the servos follow (a new array)."""
+        return np.array(self._targets, dtype=np.float64)
 
     def set(self, pose: Mapping[str, float] | npt.ArrayLike) -> None:
         """Put the joints at ``pose`` at once (targets too), clipped to limits, uncounted.
@@ -77,9 +84,9 @@ class JointState:
         """
         values = self._as_array(pose, base=self.angles)
         np.clip(values, LOW, HIGH, out=values)
-        self.angles[:] = values
-        self.targets[:] = values
-        self._list = self._stance = None
+        self._angles = values.tolist()
+        self._targets = values.tolist()
+        self._stance = None
 
     def command(self, targets: Mapping[str, float] | npt.ArrayLike) -> None:
         """Set targets (a name → angle mapping, or 21 angles in :data:`JOINTS` order).
@@ -89,7 +96,7 @@ class JointState:
         :class:`ValueError`. Joints missing from a mapping keep their previous targets.
         """
         if isinstance(targets, Mapping):
-            tgt = self.targets
+            tgt = self._targets
             ranges = _RANGES
             for name, value in targets.items():
                 entry = ranges.get(name)
@@ -110,50 +117,48 @@ class JointState:
         if not np.all(np.isfinite(arr)):
             bad = JOINTS[int(np.flatnonzero(~np.isfinite(arr))[0])]
             raise ValueError(f"joint {bad!r}: target is not finite")
-        np.clip(arr, LOW, HIGH, out=self.targets)
-        if not np.array_equal(arr, self.targets):
-            for j in np.flatnonzero(arr != self.targets).tolist():
+        clipped = np.clip(arr, LOW, HIGH)
+        if not np.array_equal(arr, clipped):
+            for j in np.flatnonzero(arr != clipped).tolist():
                 self.clipped[JOINTS[j]] += 1
+        self._targets = clipped.tolist()
 
     def advance(self, dt: float) -> None:
         """Move every angle towards its target by at most ``max_speed * dt``."""
         m = self.max_speed * dt
-        buf = self._buf
-        np.subtract(self.targets, self.angles, out=buf)
-        # np.clip's choice of value, without its Python-level dispatch (21 values a tick).
-        np.maximum(buf, -m, out=buf)
-        np.minimum(buf, m, out=buf)
-        self.angles += buf
-        self._list = self._stance = None
+        lo = -m
+        # A new list: the readings of the previous tick may still hold the old one.
+        self._angles = [
+            a + (lo if t - a < lo else (m if t - a > m else t - a))
+            for a, t in zip(self._angles, self._targets, strict=True)
+        ]
+        self._stance = None
 
     def angle_list(self) -> list[float]:
-        """The measured angles as floats in :data:`JOINTS` order, made once per change (the
-        body and the sensor frame read the same list; do not change it)."""
-        values = self._list
-        if values is None:
-            values = self._list = self.angles.tolist()
-        return values
+        """The measured angles as floats in :data:`JOINTS` order (the body and the sensor
+        frame read the same list; do not change it)."""
+        return self._angles
 
     def stance(self) -> Stance:
         """The legs' forward kinematics of the measured angles, worked out once per change
         (see :func:`~taskhier.domains.soccer.nao.kinematics.stance_of`)."""
         stance = self._stance
         if stance is None:
-            stance = self._stance = stance_of(self.angle_list())
+            stance = self._stance = stance_of(self._angles)
         return stance
 
     def readings(self) -> JointReadings:
         """The measured angles as a sensor frame carries them: by name, with their leg
         kinematics if the body already worked them out this tick."""
-        return JointReadings(self.angle_list(), self._stance)
+        return JointReadings(self._angles, self._stance)
 
     def angle(self, name: str) -> float:
         """The measured angle of joint ``name``."""
-        return float(self.angles[joint_index(name)])
+        return self._angles[joint_index(name)]
 
     def as_dict(self) -> dict[str, float]:
         """Measured angles by joint name."""
-        return dict(zip(JOINTS, self.angle_list(), strict=True))
+        return dict(zip(JOINTS, self._angles, strict=True))
 
     @staticmethod
     def _as_array(pose: Mapping[str, float] | npt.ArrayLike, base: FloatArray) -> FloatArray:
