@@ -64,6 +64,8 @@ CIRCLE_MIN_POINTS = 6
 _CONE_SLACK = 1e-6
 
 FloatArray = npt.NDArray[np.float64]
+#: Something found in an image, before its noise: kind, ident, distance, bearing, side.
+_Found = tuple[str, str, float, float, str | None]
 
 
 def _default_ranges() -> dict[str, float]:
@@ -308,6 +310,7 @@ class Vision:
         tilts = self._tilts(camera)
         blockers = self._blockers(view, occluders)
         seen: list[Sighting] = []
+        found: list[_Found] = []
         visible_posts: list[tuple[WorldObject, float, float, bool]] = []
         half_width = cam.horizontal_fov / 2
         for thing in things:
@@ -327,12 +330,14 @@ class Vision:
                 top = self._top_in_view(view, tilts, distance, thing.top)
                 visible_posts.append((thing, distance, bearing, top))
                 continue
-            self._measure_object(seen, thing.kind, thing.ident, distance, bearing, None)
+            found.append((thing.kind, thing.ident, distance, bearing, None))
         for thing, distance, bearing, top in visible_posts:
             pair = sum(1 for other, *_ in visible_posts if other.ident == thing.ident) > 1
             told = self.post_sides == "always" or pair or top
             side = thing.side if told else None
-            self._measure_object(seen, "post", thing.ident, distance, bearing, side)
+            found.append(("post", thing.ident, distance, bearing, side))
+        noise = self.noise
+        self._report(seen, found, noise.distance_base, noise.distance_per_metre, noise.bearing)
         if features is not None:
             self._lines(seen, view, tilts, blockers, features)
         if self.noise.false_rate > 0.0:
@@ -359,48 +364,29 @@ class Vision:
             )
         return out
 
-    def _measure_object(
+    def _report(
         self,
         seen: list[Sighting],
-        kind: str,
-        ident: str,
-        distance: float,
-        bearing: float,
-        side: str | None,
-    ) -> None:
-        noise = self.noise
-        sigma = noise.distance_base + noise.distance_per_metre * distance
-        self._measure(seen, kind, ident, distance, bearing, side, sigma, noise.bearing)
-
-    def _measure_feature(
-        self, seen: list[Sighting], kind: str, ident: str, distance: float, bearing: float
-    ) -> None:
-        noise = self.noise
-        sigma = noise.line_base + noise.line_per_metre * distance
-        self._measure(seen, kind, ident, distance, bearing, None, sigma, noise.line_bearing)
-
-    def _measure(
-        self,
-        seen: list[Sighting],
-        kind: str,
-        ident: str,
-        distance: float,
-        bearing: float,
-        side: str | None,
-        sigma: float,
+        found: list[_Found],
+        base: float,
+        per_metre: float,
         spread: float,
     ) -> None:
-        """Report the thing at ``distance`` and ``bearing`` with distance noise ``sigma`` and
-        bearing noise ``spread``, unless it is missed (more often the farther it is)."""
+        """Report each of ``found`` in turn, with distance noise ``base + per_metre *
+        distance`` and bearing noise ``spread``, unless it is missed (more often the farther
+        it is). The noise figures are read once for all of them."""
         noise = self.noise
+        miss, miss_per_metre = noise.miss, noise.miss_per_metre
         rng = self.rng
-        if rng.random() < noise.miss + noise.miss_per_metre * distance:
-            return
-        # ``0.0 + sigma * z`` is what ``rng.normal(0.0, sigma)`` returns, from the same draw.
-        normal = rng.standard_normal
-        measured = distance + (0.0 + sigma * normal())
-        bearing = _wrap(bearing + (0.0 + spread * normal()))
-        seen.append(Sighting(kind, ident, measured if measured > 0.0 else 0.0, bearing, side))
+        uniform, normal = rng.random, rng.standard_normal
+        add = seen.append
+        for kind, ident, distance, bearing, side in found:
+            if uniform() < miss + miss_per_metre * distance:
+                continue
+            # ``0.0 + sigma * z`` is what ``rng.normal(0.0, sigma)`` returns, from the same draw.
+            measured = distance + (0.0 + (base + per_metre * distance) * normal())
+            bearing = _wrap(bearing + (0.0 + spread * normal()))
+            add(Sighting(kind, ident, measured if measured > 0.0 else 0.0, bearing, side))
 
     def _lines(
         self,
@@ -412,6 +398,8 @@ class Vision:
     ) -> None:
         """Line points, corners and the centre circle in this image."""
         ranges = self.camera.ranges
+        noise = self.noise
+        base, per_metre, spread = noise.line_base, noise.line_per_metre, noise.line_bearing
         line_range = ranges["line"]
         centre = math.hypot(view.x, view.y)
         reach = line_range
@@ -422,7 +410,8 @@ class Vision:
         circle_seen = len(visible) - bisect.bisect_left(visible, circle_from)
         if centre <= ranges["circle"] and circle_seen >= CIRCLE_MIN_POINTS:
             bearing = _wrap(math.atan2(-view.y, -view.x) - view.heading)
-            self._measure_feature(seen, "circle", "", centre, bearing)
+            # Reported before the line points are picked (the pick draws from the same rng).
+            self._report(seen, [("circle", "", centre, bearing, None)], base, per_metre, spread)
         near = [
             (i, distance) for i, distance in zip(visible, d, strict=True) if distance <= line_range
         ]
@@ -430,9 +419,10 @@ class Vision:
             chosen = np.sort(self.rng.choice(len(near), MAX_LINE_POINTS, replace=False))
             near = [near[j] for j in chosen.tolist()]
         xs, ys = features.points_x, features.points_y
+        found: list[_Found] = []
         for i, distance in near:
             bearing = _wrap(math.atan2(ys[i] - view.y, xs[i] - view.x) - view.heading)
-            self._measure_feature(seen, "line", "", distance, bearing)
+            found.append(("line", "", distance, bearing, None))
         for cx, cy, shape in features.corners:
             distance = math.hypot(cx - view.x, cy - view.y)
             if distance > ranges["corner"]:
@@ -441,7 +431,8 @@ class Vision:
             if self._in_view(view, tilts, distance, bearing, 0.0, 0.0) and not _hidden(
                 view, blockers, distance, bearing, 0.0
             ):
-                self._measure_feature(seen, "corner", shape, distance, bearing)
+                found.append(("corner", shape, distance, bearing, None))
+        self._report(seen, found, base, per_metre, spread)
 
     def _ground_points(
         self,
