@@ -19,6 +19,7 @@ from taskhier.domains.soccer.nao.kinematics import (
     foot_position,
     leg_ik,
     leg_stance,
+    leg_targets,
     legs_targets,
     planar_ik,
     stance_of,
@@ -95,6 +96,34 @@ def test_both_legs_stance_agrees_with_each_foot_and_inverts_both_legs_ik() -> No
     assert stance_of(in_order) == stance
     with pytest.raises(ValueError, match="21"):
         leg_stance([0.0] * 20)
+
+
+@settings(max_examples=200, deadline=None)
+@given(
+    dx=st.floats(-0.3, 0.3),
+    dy=st.floats(-0.3, 0.3),
+    height=st.floats(0.0, 0.4),
+    hyp=st.floats(-1.0, 1.0),
+)
+def test_leg_targets_are_planar_ik_in_the_legs_yawed_plane_to_the_last_bit(
+    dx: float, dy: float, height: float, hyp: float
+) -> None:
+    """The targets (out of reach included) are exactly what the leg's plane and
+    :func:`planar_ik` give, in the order the motors are listed."""
+    for leg, yaw in (("L", -hyp), ("R", hyp)):
+        c, s = math.cos(yaw), math.sin(yaw)
+        lat, hz = -s * dx + c * dy, height - ANKLE_HEIGHT
+        roll = math.atan2(lat, hz)
+        hip, knee, ankle = planar_ik(c * dx + s * dy, math.hypot(lat, hz))
+        names = [f"{leg}{joint}" for joint in ("HipRoll", "HipPitch", "KneePitch")]
+        names += [f"{leg}AnklePitch", f"{leg}AnkleRoll"] + ["LHipYawPitch"] * (leg == "L")
+        values = [roll, hip, knee, ankle, -roll] + [hyp] * (leg == "L")
+        assert list(leg_targets(leg, dx, dy, height, hyp).items()) == list(  # type: ignore[arg-type]
+            zip(names, values, strict=True)
+        )
+    both = legs_targets(dx, dy, height, dx, dy, height, hyp)
+    left, right = leg_targets("L", dx, dy, height, hyp), leg_targets("R", dx, dy, height, hyp)
+    assert both == {**left, **right}
 
 
 def test_joint_readings_give_the_kinematics_of_their_angles() -> None:

@@ -141,6 +141,18 @@ class JointReadings(dict[str, float]):
 
 _SHORTEST: Final = abs(THIGH - TIBIA) + 1e-9
 _LONGEST: Final = _REACH - 1e-9
+#: The law of cosines' constant terms, as :func:`planar_ik` has always computed them.
+_THIGH2: Final = THIGH * THIGH
+_TIBIA2: Final = TIBIA * TIBIA
+_KNEE_DENOMINATOR: Final = 2.0 * THIGH * TIBIA
+_TWO_THIGH: Final = 2.0 * THIGH
+#: One leg's target names in the order :func:`leg_targets` lists them.
+_LEG_TARGETS: Final = {
+    leg: tuple(
+        f"{leg}{joint}" for joint in ("HipRoll", "HipPitch", "KneePitch", "AnklePitch", "AnkleRoll")
+    )
+    for leg in ("L", "R")
+}
 
 
 def _clamp(v: float, lo: float, hi: float) -> float:
@@ -163,9 +175,9 @@ def planar_ik(forward: float, extent: float) -> tuple[float, float, float]:
     """
     d = math.hypot(forward, extent)
     d = _clamp(d, _SHORTEST, _LONGEST)
-    cos_knee = (d * d - THIGH * THIGH - TIBIA * TIBIA) / (2.0 * THIGH * TIBIA)
+    cos_knee = (d * d - _THIGH2 - _TIBIA2) / _KNEE_DENOMINATOR
     knee = math.acos(_cosine(cos_knee))
-    cos_beta = (THIGH * THIGH + d * d - TIBIA * TIBIA) / (2.0 * THIGH * d)
+    cos_beta = (_THIGH2 + d * d - _TIBIA2) / (_TWO_THIGH * d)
     beta = math.acos(_cosine(cos_beta))
     hip = math.atan2(-forward, extent) - beta
     return hip, knee, -(hip + knee)
@@ -204,32 +216,45 @@ def leg_ik(
 def _leg_angles(
     dx: float, dy: float, height: float, yaw: float
 ) -> tuple[float, float, float, float]:
-    """(roll, hip pitch, knee, ankle pitch) for an ankle offset from the hip point."""
+    """(roll, hip pitch, knee, ankle pitch) for an ankle offset from the hip point: the leg's
+    plane, then :func:`planar_ik` written out (each robot asks for both legs every tick)."""
     c = math.cos(yaw)
     s = math.sin(yaw)
     f = c * dx + s * dy
     lat = -s * dx + c * dy
     hz = height - ANKLE_HEIGHT
     roll = math.atan2(lat, hz)
-    hip, knee, ankle = planar_ik(f, math.hypot(lat, hz))
-    return roll, hip, knee, ankle
+    e = math.hypot(lat, hz)
+    d = math.hypot(f, e)
+    d = _SHORTEST if d < _SHORTEST else d
+    d = _LONGEST if d > _LONGEST else d
+    v = (d * d - _THIGH2 - _TIBIA2) / _KNEE_DENOMINATOR
+    v = v if v > -1.0 else -1.0
+    knee = math.acos(v if v < 1.0 else 1.0)
+    v = (_THIGH2 + d * d - _TIBIA2) / (_TWO_THIGH * d)
+    v = v if v > -1.0 else -1.0
+    hip = math.atan2(-f, e) - math.acos(v if v < 1.0 else 1.0)
+    return roll, hip, knee, -(hip + knee)
 
 
 def leg_targets(leg: Leg, dx: float, dy: float, height: float, hyp: float) -> dict[str, float]:
     """One leg's joint targets for its ankle at ``(dx, dy)`` from its hip point and ``height``
     below it, with the shared hip yaw-pitch at ``hyp``; the left leg also commands that motor
     (``LHipYawPitch``, which turns the left foot by −hyp and the right by +hyp)."""
-    roll, hip, knee, ankle = _leg_angles(dx, dy, height, -hyp if leg == "L" else hyp)
-    targets = {
-        f"{leg}HipRoll": roll,
-        f"{leg}HipPitch": hip,
-        f"{leg}KneePitch": knee,
-        f"{leg}AnklePitch": ankle,
-        f"{leg}AnkleRoll": -roll,
-    }
     if leg == "L":
-        targets["LHipYawPitch"] = hyp
-    return targets
+        roll, hip, knee, ankle = _leg_angles(dx, dy, height, -hyp)
+        n_roll, n_hip, n_knee, n_ankle, n_ankle_roll = _LEG_TARGETS["L"]
+        return {
+            n_roll: roll,
+            n_hip: hip,
+            n_knee: knee,
+            n_ankle: ankle,
+            n_ankle_roll: -roll,
+            "LHipYawPitch": hyp,
+        }
+    roll, hip, knee, ankle = _leg_angles(dx, dy, height, hyp)
+    n_roll, n_hip, n_knee, n_ankle, n_ankle_roll = _LEG_TARGETS[leg]
+    return {n_roll: roll, n_hip: hip, n_knee: knee, n_ankle: ankle, n_ankle_roll: -roll}
 
 
 def legs_targets(
