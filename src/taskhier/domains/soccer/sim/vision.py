@@ -64,6 +64,9 @@ CIRCLE_MIN_POINTS = 6
 _CONE_SLACK = 1e-6
 
 FloatArray = npt.NDArray[np.float64]
+#: π and 2π for the angle wraps (written out in the loops: a call costs more than the wrap).
+_PI = math.pi
+_TAU = 2 * math.pi
 #: Something found in an image, before its noise: kind, ident, distance, bearing, side.
 _Found = tuple[str, str, float, float, str | None]
 
@@ -247,13 +250,19 @@ class Vision:
     ) -> bool:
         """Whether a vertical extent [bottom, top] at ``distance`` and field ``bearing`` (from
         the pelvis's heading) reaches into the image of one of ``tilts``."""
-        camera = self.camera
-        if abs(_wrap(bearing - view.head_yaw)) > camera.horizontal_fov / 2 + half_size:
+        if abs(_wrap(bearing - view.head_yaw)) > self.camera.horizontal_fov / 2 + half_size:
             return False
+        return self._in_band(view, tilts, distance, bottom, top)
+
+    def _in_band(
+        self, view: CameraPose, tilts: tuple[float, ...], distance: float, bottom: float, top: float
+    ) -> bool:
+        """`_in_view`'s test of the image's top and bottom edges alone (the caller has tested
+        its sides)."""
         ground = max(distance, 1e-6)
         low = math.atan2(view.height - top, ground)
         high = math.atan2(view.height - bottom, ground)
-        half = camera.vertical_fov / 2
+        half = self.camera.vertical_fov / 2
         for tilt in tilts:
             centre = view.pitch + tilt
             if high >= centre - half and low <= centre + half:
@@ -306,25 +315,28 @@ class Vision:
         cam = self.camera
         if height is None:
             height = cam.height
-        view = CameraPose(pose[0], pose[1], pose[2], head_yaw, head_pitch + torso_pitch, height)
+        x, y, heading = pose[0], pose[1], pose[2]
+        view = CameraPose(x, y, heading, head_yaw, head_pitch + torso_pitch, height)
         tilts = self._tilts(camera)
         blockers = self._blockers(view, occluders)
         seen: list[Sighting] = []
         found: list[_Found] = []
         visible_posts: list[tuple[WorldObject, float, float, bool]] = []
         half_width = cam.horizontal_fov / 2
+        range_of, max_range = cam.ranges.get, cam.max_range
+        hypot, atan2, pi, tau = math.hypot, math.atan2, _PI, _TAU
         for thing in things:
-            dx, dy = thing.x - view.x, thing.y - view.y
-            distance = math.hypot(dx, dy)
-            if distance > cam.ranges.get(thing.kind, cam.max_range):
+            dx, dy = thing.x - x, thing.y - y
+            distance = hypot(dx, dy)
+            if distance > range_of(thing.kind, max_range):
                 continue
-            bearing = _wrap(math.atan2(dy, dx) - view.heading)
-            # _in_view's first test, without the call for the many things beside the image.
-            if abs(_wrap(bearing - head_yaw)) > half_width:
+            bearing = (atan2(dy, dx) - heading + pi) % tau - pi  # _wrap, written out
+            # _in_view's side test, without the call for the many things beside the image.
+            if abs((bearing - head_yaw + pi) % tau - pi) > half_width:
                 continue
-            if not self._in_view(view, tilts, distance, bearing, thing.bottom, thing.top):
+            if not self._in_band(view, tilts, distance, thing.bottom, thing.top):
                 continue
-            if _hidden(view, blockers, distance, bearing, thing.top):
+            if blockers and _hidden(view, blockers, distance, bearing, thing.top):
                 continue
             if thing.kind == "post":
                 top = self._top_in_view(view, tilts, distance, thing.top)
@@ -349,19 +361,16 @@ class Vision:
     ) -> list[tuple[float, float, float, float]]:
         """Per occluding robot: (distance, bearing, angular half-width, top elevation)."""
         out = []
+        x, y, heading = view.x, view.y, view.heading
+        rise = OCCLUDER_HEIGHT - view.height
+        hypot, atan2, asin, pi, tau = math.hypot, math.atan2, math.asin, _PI, _TAU
         for ox, oy in occluders:
-            d = math.hypot(ox - view.x, oy - view.y)
+            dx, dy = ox - x, oy - y
+            d = hypot(dx, dy)
             if d <= OCCLUDER_RADIUS:
                 continue
-            bearing = _wrap(math.atan2(oy - view.y, ox - view.x) - view.heading)
-            out.append(
-                (
-                    d,
-                    bearing,
-                    math.asin(min(1.0, OCCLUDER_RADIUS / d)),
-                    math.atan2(OCCLUDER_HEIGHT - view.height, d),
-                )
-            )
+            bearing = (atan2(dy, dx) - heading + pi) % tau - pi  # _wrap, written out
+            out.append((d, bearing, asin(min(1.0, OCCLUDER_RADIUS / d)), atan2(rise, d)))
         return out
 
     def _report(
@@ -419,17 +428,25 @@ class Vision:
             chosen = np.sort(self.rng.choice(len(near), MAX_LINE_POINTS, replace=False))
             near = [near[j] for j in chosen.tolist()]
         xs, ys = features.points_x, features.points_y
+        x, y, heading, head_yaw = view.x, view.y, view.heading, view.head_yaw
+        hypot, atan2, pi, tau = math.hypot, math.atan2, _PI, _TAU
         found: list[_Found] = []
         for i, distance in near:
-            bearing = _wrap(math.atan2(ys[i] - view.y, xs[i] - view.x) - view.heading)
+            bearing = (atan2(ys[i] - y, xs[i] - x) - heading + pi) % tau - pi  # _wrap
             found.append(("line", "", distance, bearing, None))
+        corner_range = ranges["corner"]
+        half_width = self.camera.horizontal_fov / 2
         for cx, cy, shape in features.corners:
-            distance = math.hypot(cx - view.x, cy - view.y)
-            if distance > ranges["corner"]:
+            dx, dy = cx - x, cy - y
+            distance = hypot(dx, dy)
+            if distance > corner_range:
                 continue
-            bearing = _wrap(math.atan2(cy - view.y, cx - view.x) - view.heading)
-            if self._in_view(view, tilts, distance, bearing, 0.0, 0.0) and not _hidden(
-                view, blockers, distance, bearing, 0.0
+            bearing = (atan2(dy, dx) - heading + pi) % tau - pi  # _wrap
+            # _in_view's side test first, as for the things: most corners in range fail it.
+            if abs((bearing - head_yaw + pi) % tau - pi) > half_width:
+                continue
+            if self._in_band(view, tilts, distance, 0.0, 0.0) and not (
+                blockers and _hidden(view, blockers, distance, bearing, 0.0)
             ):
                 found.append(("corner", shape, distance, bearing, None))
         self._report(seen, found, base, per_metre, spread)
@@ -545,4 +562,4 @@ def _hidden(
 
 
 def _wrap(angle: float) -> float:
-    return (angle + math.pi) % (2 * math.pi) - math.pi
+    return (angle + _PI) % _TAU - _PI
