@@ -202,18 +202,29 @@ class Walk:
         ``(lx, ly, lh, rx, ry, rh, hyp)``, each ankle relative to its hip point (``h`` the
         hip-to-sole height) and the shared hip yaw-pitch (see
         :func:`~taskhier.domains.soccer.nao.kinematics.leg_targets`)."""
+        # Called every tick by every walking robot: `command`, `standing` and the clamps of
+        # the activation are written out here (the same values).
+        f, lft, trn = self._cmd
+        k = self._stride
         forward, left, turn = limit_command(
-            forward, left, turn, power, current=self.command, combined=self.combined_limit
+            forward,
+            left,
+            turn,
+            power,
+            current=(f * k, lft * k, trn * k),
+            combined=self.combined_limit,
         )
         wants = forward != 0.0 or left != 0.0 or turn != 0.0
         if wants:
-            self.activation = min(1.0, self.activation + self._ramp * dt)
+            act = self.activation + self._ramp * dt
+            act = self.activation = act if act < 1.0 else 1.0
         else:
-            self.activation = max(0.0, self.activation - self._ramp * dt)
-        if self.standing and not wants:
-            self.t = 0.0
-            self._cop_prev = None
-            return 0.0, 0.0, self.height, 0.0, 0.0, self.height, 0.0
+            act = self.activation - self._ramp * dt
+            act = self.activation = act if act > 0.0 else 0.0
+            if act <= 0.0 and k <= 0.0 and not any(self._cur):
+                self.t = 0.0
+                self._cop_prev = None
+                return 0.0, 0.0, self.height, 0.0, 0.0, self.height, 0.0
 
         period = self.period
         if dt != self._sway_dt:
@@ -259,7 +270,6 @@ class Walk:
         hyp = hyp0 + (hyp_e - hyp0) * s
         self._cur = (lx, ly, rx, ry, hyp)
 
-        act = self.activation
         sway = -sgn * act * self._sway_amp * math.sin(math.pi * phi + self._sway_lag)
         lift = k * self.lift * (0.5 - 0.5 * math.cos(2.0 * math.pi * phi))
         h = self.height
