@@ -96,10 +96,34 @@ Stance = tuple[float, float, float, float, float, float, float, float]
 
 def stance_of(angles: Sequence[float]) -> Stance:
     """:func:`leg_stance` of 21 angles already in
-    :data:`~taskhier.domains.soccer.nao.joints.JOINTS` order (the body's per-tick fast path)."""
+    :data:`~taskhier.domains.soccer.nao.joints.JOINTS` order (the body's per-tick fast path:
+    :func:`_leg_fk` written out for both legs)."""
     hyp = angles[_I_HYP]
-    lx, ly, lh = _leg_fk(HIP_OFFSET_Y, -hyp, angles[_I_LROLL], angles[_I_LPITCH], angles[_I_LKNEE])
-    rx, ry, rh = _leg_fk(-HIP_OFFSET_Y, hyp, angles[_I_RROLL], angles[_I_RPITCH], angles[_I_RKNEE])
+    sin = math.sin
+    cos = math.cos
+    # The left leg is yawed by -hyp, the right by +hyp.
+    c = cos(-hyp)
+    s = sin(-hyp)
+    hip = angles[_I_LPITCH]
+    roll = angles[_I_LROLL]
+    a2 = hip + angles[_I_LKNEE]
+    fwd = -(THIGH * sin(hip) + TIBIA * sin(a2))
+    ext = THIGH * cos(hip) + TIBIA * cos(a2)
+    lat = ext * sin(roll)
+    lx = c * fwd - s * lat
+    ly = HIP_OFFSET_Y + s * fwd + c * lat
+    lh = ext * cos(roll) + ANKLE_HEIGHT
+    c = cos(hyp)
+    s = sin(hyp)
+    hip = angles[_I_RPITCH]
+    roll = angles[_I_RROLL]
+    a2 = hip + angles[_I_RKNEE]
+    fwd = -(THIGH * sin(hip) + TIBIA * sin(a2))
+    ext = THIGH * cos(hip) + TIBIA * cos(a2)
+    lat = ext * sin(roll)
+    rx = c * fwd - s * lat
+    ry = -HIP_OFFSET_Y + s * fwd + c * lat
+    rh = ext * cos(roll) + ANKLE_HEIGHT
     return lx, ly, -hyp, rx, ry, hyp, lh, rh
 
 
