@@ -126,6 +126,14 @@ def test_leg_targets_are_planar_ik_in_the_legs_yawed_plane_to_the_last_bit(
     assert both == {**left, **right}
 
 
+@settings(max_examples=200, deadline=None)
+@given(angles=st.lists(st.floats(-2.5, 2.5), min_size=N_JOINTS, max_size=N_JOINTS))
+def test_stance_of_is_each_feet_position_to_the_last_bit(angles: list[float]) -> None:
+    left, right = foot_position("L", angles), foot_position("R", angles)
+    expected = (left[0], left[1], left[3], right[0], right[1], right[3], left[2], right[2])
+    assert [float.hex(v) for v in stance_of(angles)] == [float.hex(v) for v in expected]
+
+
 def test_joint_readings_give_the_kinematics_of_their_angles() -> None:
     angles = [0.01 * (i + 1) for i in range(N_JOINTS)]
     readings = JointReadings(angles)
