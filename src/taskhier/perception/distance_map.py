@@ -59,22 +59,28 @@ class DistanceMap:
         for cx, cy, radius in circles:
             np.minimum(best, np.abs(np.hypot(gx - cx, gy - cy) - radius), out=best)
         self._grid: FloatArray = best.ravel()
+        self._origin: FloatArray = np.array([self.x0, self.y0])
+        self._last: FloatArray = np.array([self.width - 1.0, self.height - 1.0])
 
     def __call__(self, x: FloatArray, y: FloatArray) -> FloatArray:
         """Distance to the nearest line at each point ``(x[i], y[i])`` (any array shape)."""
-        scale = 1.0 / self.resolution
-        ix = _clamp((x - self.x0) * scale + 0.5, self.width - 1).astype(np.intp)
-        iy = _clamp((y - self.y0) * scale + 0.5, self.height - 1).astype(np.intp)
-        found: FloatArray = self._grid[iy * self.width + ix]
+        return self.at(np.stack((x, y)))
+
+    def at(self, points: FloatArray) -> FloatArray:
+        """Distance to the nearest line at each point of ``points``, whose first axis holds x
+        and y (any shape after it): both coordinates in one pass of numpy calls."""
+        shape = (2,) + (1,) * (points.ndim - 1)
+        cells = points - self._origin.reshape(shape)
+        cells *= 1.0 / self.resolution
+        cells += 0.5
+        np.maximum(cells, 0.0, out=cells)
+        np.minimum(cells, self._last.reshape(shape), out=cells)
+        index = cells.astype(np.intp)
+        flat = index[1]
+        flat *= self.width
+        flat += index[0]
+        found: FloatArray = self._grid[flat]
         return found
-
-
-def _clamp(cells: FloatArray, last: int) -> FloatArray:
-    """``np.clip(cells, 0, last)`` in place, without np.clip's Python-level dispatch (the same
-    values: both pick the bound or the value)."""
-    np.maximum(cells, 0.0, out=cells)
-    np.minimum(cells, last, out=cells)
-    return cells
 
 
 @lru_cache(maxsize=8)

@@ -225,6 +225,7 @@ class Localiser:
         self._scratch_angles: FloatArray = np.empty(self.n)
         self._scratch_means: FloatArray = np.empty((4, 1))
         centre = self._centre or (0.0, 0.0)
+        self._along_signs: FloatArray = np.array([1.0, -1.0]).reshape(2, 1, 1, 1)
         self._doubled_centre: FloatArray = np.array([[2 * centre[0]], [2 * centre[1]]])
         self._unmirrored: tuple[FloatArray, FloatArray] | None = None
         self._split: tuple[FloatArray, FloatArray, FloatArray, FloatArray, FloatArray] | None = None
@@ -251,6 +252,7 @@ class Localiser:
         self._label_rows = {label: row for row, label in enumerate(labels)}
         self._candidate_counts = np.array([len(c) for c in labels.values()] or [1])
         self._candidates = table
+        self._candidate_rows = np.ascontiguousarray(table.transpose(2, 0, 1))
         self._label_noise = noise
         self._label_is_post = np.array([kind == "post" for kind, _, _ in labels] or [False])
 
@@ -365,10 +367,8 @@ class Localiser:
         bearing = np.array(turned + line_bearings)
         labels = np.array(rows, dtype=np.intp)
         x, y, theta = self._x, self._y, self._theta
-        cos_t, sin_t = self._cos_sin(theta)
-        log_like = self._log_likelihood(
-            self._chi2(labels, distance, bearing, x, y, cos_t, sin_t, lines)
-        )
+        trig = self._trig_rows(theta)
+        log_like = self._log_likelihood(self._chi2(labels, distance, bearing, x, y, trig, lines))
         here = log_like.sum(axis=0)
         there = here
         fit_here = log_like[:points].sum(axis=0) if points else here
@@ -384,8 +384,7 @@ class Localiser:
                 bearing[posts],
                 2 * cx - x,
                 2 * cy - y,
-                -cos_t,
-                -sin_t,
+                -trig,
             )
             change = self._log_likelihood(chi2).sum(axis=0) - log_like[posts].sum(axis=0)
             there = here + change
@@ -491,37 +490,49 @@ class Localiser:
         bearing: FloatArray,
         x: FloatArray,
         y: FloatArray,
-        cos_t: FloatArray,
-        sin_t: FloatArray,
+        trig: FloatArray,
         lines: DistanceMap | None = None,
     ) -> FloatArray:
-        """(sightings, particles) χ² of poses ``(x, y, θ)``: the point sightings (``rows``)
-        first, then line points."""
-        cos_b, sin_b = np.cos(bearing)[:, None], np.sin(bearing)[:, None]
-        ux = cos_t * cos_b - sin_t * sin_b
-        uy = sin_t * cos_b + cos_t * sin_b
-        wx = x + distance[:, None] * ux
-        wy = y + distance[:, None] * uy
-        chi2: FloatArray = np.empty_like(wx)
+        """(sightings, particles) χ² of poses ``(x, y, θ)`` (``trig``: the rows cos θ and
+        sin θ): the point sightings (``rows``) first, then line points. Each x and its y
+        are worked out together, as the two rows of one array (the same values as one at a
+        time, in fewer numpy calls)."""
+        cos_b = np.cos(bearing)[:, None]
+        sin_b = np.sin(bearing)
+        turned = np.empty((2, len(bearing), 1))
+        np.negative(sin_b, turned[0, :, 0])
+        turned[1, :, 0] = sin_b
+        # The line of sight (cos θ cos b - sin θ sin b, sin θ cos b + cos θ sin b) and the
+        # field point seen along it.
+        sight = trig[:, None, :] * cos_b
+        sight += trig[::-1, None, :] * turned
+        seen = sight * distance[:, None]
+        seen[0] += x
+        seen[1] += y
+        chi2: FloatArray = np.empty(seen.shape[1:])
         points = len(rows)
         if points:
             noise = self._label_noise[rows]
             d = distance[:points]
-            radial = (noise[:, 0] + noise[:, 1] * d) * self.inflation
-            across = (noise[:, 0] + noise[:, 2] * d) * self.inflation
-            candidates = self._candidates[rows, : int(self._candidate_counts[rows].max())]
-            ex = candidates[:, :, 0, None] - wx[:points, None, :]
-            ey = candidates[:, :, 1, None] - wy[:points, None, :]
-            px, py = ux[:points, None, :], uy[:points, None, :]
-            along = (ex * px + ey * py) / radial[:, None, None]
-            aside = (ey * px - ex * py) / across[:, None, None]
-            chi2[:points] = (along * along + aside * aside).min(axis=1)
+            sigma = np.empty((2, points, 1, 1))
+            sigma[0, :, 0, 0] = (noise[:, 0] + noise[:, 1] * d) * self.inflation
+            sigma[1, :, 0, 0] = (noise[:, 0] + noise[:, 2] * d) * self.inflation
+            width = int(self._candidate_counts[rows].max())
+            gap = self._candidate_rows[:, rows, :width, None] - seen[:, :points, None, :]
+            along = sight[:, :points, None, :]
+            # Rows: along the line of sight (ex ux + ey uy) and across it (ey ux - ex uy).
+            parts = gap[0] * (along * self._along_signs)
+            parts += gap[1] * along[::-1]
+            parts /= sigma
+            parts *= parts
+            np.add(parts[0], parts[1], parts[0])
+            np.minimum.reduce(parts[0], axis=1, out=chi2[:points])
         if lines is not None and points < len(distance):
             base, per_metre, angular = self.feature_noise
             d = distance[points:]
-            sigma = np.hypot(base + per_metre * d, base + angular * d) * self.inflation
-            gap = lines(wx[points:], wy[points:]) / sigma[:, None]
-            chi2[points:] = gap * gap
+            sigma_line = np.hypot(base + per_metre * d, base + angular * d) * self.inflation
+            gap_line = lines.at(seen[:, points:]) / sigma_line[:, None]
+            np.multiply(gap_line, gap_line, chi2[points:])
         return chi2
 
     def resample(self) -> None:
