@@ -359,7 +359,7 @@ class World:
         if robot.penalised:
             return
         body = robot.body
-        before = robot.pose
+        x0, y0, _ = robot.pose
         feet_before = robot.feet
         left_bearing = body.load_left >= 0.5
         if left_bearing != robot.left_bearing:
@@ -367,19 +367,23 @@ class World:
             step = self.profile.slip_step * float(robot.slip_rng.standard_normal())
             body.slip = min(1.0, max(0.3, robot.slip_mean + step))
         body.step(TICK, robot.joints)
-        after = (body.x, body.y, body.theta)
-        robot.pose = after
-        dx, dy = after[0] - before[0], after[1] - before[1]
-        vx, vy = dx / TICK, dy / TICK
+        x = body.x
+        y = body.y
+        robot.pose = (x, y, body.theta)
+        vx, vy = (x - x0) / TICK, (y - y0) / TICK
         robot.velocity = (vx, vy)
         wx, wy = robot.walking_velocity
         robot.walking_velocity = (wx + WALKING_GAIN * (vx - wx), wy + WALKING_GAIN * (vy - wy))
-        feet = {}
-        for leg, (fx, fy, _) in zip(("L", "R"), body.feet(), strict=True):
-            old = feet_before.get(leg)
-            vx, vy = ((fx - old[0]) / TICK, (fy - old[1]) / TICK) if old else (0.0, 0.0)
-            feet[leg] = (fx, fy, vx, vy)
-        robot.feet = feet
+        (lx, ly, _), (rx, ry, _) = body.feet()
+        if feet_before:  # both feet, or none just after the robot was put down
+            old_l = feet_before["L"]
+            old_r = feet_before["R"]
+            robot.feet = {
+                "L": (lx, ly, (lx - old_l[0]) / TICK, (ly - old_l[1]) / TICK),
+                "R": (rx, ry, (rx - old_r[0]) / TICK, (ry - old_r[1]) / TICK),
+            }
+        else:
+            robot.feet = {"L": (lx, ly, 0.0, 0.0), "R": (rx, ry, 0.0, 0.0)}
 
     def _collide_robots(self) -> None:
         """Keep robots apart; the tick two robots first touch is an impact, and its closing
@@ -427,14 +431,18 @@ class World:
 
     def _note_touch(self) -> None:
         bx, by, reach = self.ball.x, self.ball.y, self.ball.radius + 0.01
+        body_reach = ROBOT_RADIUS + reach
+        foot_reach = FOOT_RADIUS + reach
+        hypot = math.hypot
         for robot in self.robots.values():
             if robot.penalised:
                 continue
-            circles = [(robot.body.x, robot.body.y, ROBOT_RADIUS)]
-            circles += [(fx, fy, FOOT_RADIUS) for fx, fy, _, _ in robot.feet.values()]
-            if any(math.hypot(bx - x, by - y) <= r + reach for x, y, r in circles):
+            body = robot.body
+            if hypot(bx - body.x, by - body.y) <= body_reach or any(
+                hypot(bx - fx, by - fy) <= foot_reach for fx, fy, _, _ in robot.feet.values()
+            ):
                 self.last_touch = robot.team
-                self._toucher_x = robot.body.x
+                self._toucher_x = body.x
                 return
 
     def _ball_event(self, event: BallEvent, now: float) -> None:
