@@ -245,3 +245,23 @@ def test_robots_are_seen_by_their_jersey_and_no_robot_sees_itself() -> None:
         seen += [s.ident for s in frame.sightings if s.kind == "robot"]
     ahead_jersey = JERSEYS[world.gc.colours_of(ahead.team_number).team % 2]
     assert seen and set(seen) == {ahead_jersey} <= jerseys
+
+
+def test_the_feet_the_ball_meets_move_with_the_body_at_their_own_speed() -> None:
+    world = playing_world()
+    robot = world.robots["A2"]
+    walk = Walk()
+    world._put(robot, 0.0, 0.0, 0.0)
+    assert robot.feet == {}
+    world.step({})
+    assert [v[2:] for v in robot.feet.values()] == [(0.0, 0.0), (0.0, 0.0)]  # just put down
+    moving = 0
+    for _ in range(200):
+        before = {leg: robot.body.foot_pose(leg) for leg in ("L", "R")}
+        world.step({"A2": JointCommand(walk.tick(TICK, 0.05, 0.0, 0.0))})
+        for leg, (fx, fy, vx, vy) in robot.feet.items():
+            x, y, _ = robot.body.foot_pose(leg)  # type: ignore[arg-type]
+            assert (fx, fy) == (x, y)
+            assert (vx, vy) == ((x - before[leg][0]) / TICK, (y - before[leg][1]) / TICK)
+            moving += math.hypot(vx, vy) > 0.05
+    assert moving > 50, "the swing foot is faster than the body"
