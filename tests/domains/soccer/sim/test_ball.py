@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+import random
 
 import pytest
 from hypothesis import given, settings
@@ -294,3 +295,45 @@ def test_determinism() -> None:
     assert first == second
     # The scenario actually hit something (the robot at 2.2, 0.7).
     assert first != trajectory([])
+
+
+class _EveryCircle(Ball):
+    """The ball with every post and obstacle tested by the full contact test each pass."""
+
+    def _resolve(self, posts, post_r, obstacles, nets, field):  # type: ignore[no-untyped-def]
+        for _ in range(4):
+            changed = False
+            for px, py in posts:
+                changed |= self._collide_circle(px, py, post_r, 0.0, 0.0, self.post_restitution)
+            for ox, oy, orad, ovx, ovy in obstacles:
+                changed |= self._collide_circle(ox, oy, orad, ovx, ovy, self.robot_restitution)
+            for seg in nets:
+                changed |= self._collide_net(*seg)
+            changed |= self._keep_on_carpet(field)
+            if not changed:
+                break
+
+
+def test_circles_out_of_reach_are_skipped_without_changing_a_bit() -> None:
+    rng = random.Random(7)
+    touched = 0
+    for _ in range(300):
+        x, y = rng.uniform(-4.6, 4.6), rng.uniform(-1.5, 1.5)
+        obstacles: list[Obstacle] = []
+        for _ in range(rng.randint(1, 12)):
+            r = rng.choice((0.1, 0.04))
+            d = rng.uniform(0.0, 0.25)
+            a = rng.uniform(-math.pi, math.pi)
+            ox, oy = x + d * math.cos(a), y + d * math.sin(a)
+            obstacles.append((ox, oy, r, rng.uniform(-0.3, 0.3), rng.uniform(-0.3, 0.3)))
+        kick = (rng.uniform(-math.pi, math.pi), rng.uniform(0.0, 3.0))
+        fast, full, free = Ball(x=x, y=y), _EveryCircle(x=x, y=y), Ball(x=x, y=y)
+        for ball in (fast, full, free):
+            ball.kick(*kick)
+        for _ in range(30):
+            events = fast.step(DT, obstacles, F), full.step(DT, obstacles, F)
+            free.step(DT, (), F)
+            assert events[0] == events[1]
+            assert (fast.x, fast.y, fast.vx, fast.vy) == (full.x, full.y, full.vx, full.vy)
+        touched += (fast.x, fast.y) != (free.x, free.y)
+    assert 50 < touched < 300, "some balls hit a robot or a foot, some did not"

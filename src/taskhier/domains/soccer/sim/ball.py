@@ -142,8 +142,7 @@ class Ball:
         if not (math.isfinite(dt) and dt >= 0.0):
             raise ValueError("dt must be finite and >= 0")
         max_travel = self.radius / 2.0
-        posts = field.posts()
-        nets = _net_segments(field)
+        posts, nets = _fixtures(field)
         event: BallEvent | None = None
         t_left = dt
         while True:
@@ -189,12 +188,20 @@ class Ball:
         field: FieldGeometry,
     ) -> None:
         """Push the ball out of posts, robots, nets and back onto the carpet."""
+        # A circle whose centre is `reach` or more away along x or y cannot touch the ball
+        # (hypot(dx, dy) >= |dx|, also in floating point), so it is passed over without the
+        # call: the ball touches a few of the 20-odd circles in a step, if any.
+        radius = self.radius
+        post_reach = post_r + radius
         for _ in range(_MAX_RESOLVE_PASSES):
             changed = False
             for px, py in posts:
-                changed |= self._collide_circle(px, py, post_r, 0.0, 0.0, self.post_restitution)
+                if abs(self.x - px) < post_reach and abs(self.y - py) < post_reach:
+                    changed |= self._collide_circle(px, py, post_r, 0.0, 0.0, self.post_restitution)
             for ox, oy, orad, ovx, ovy in obstacles:
-                changed |= self._collide_circle(ox, oy, orad, ovx, ovy, self.robot_restitution)
+                reach = orad + radius
+                if abs(self.x - ox) < reach and abs(self.y - oy) < reach:
+                    changed |= self._collide_circle(ox, oy, orad, ovx, ovy, self.robot_restitution)
             for seg in nets:
                 changed |= self._collide_net(*seg)
             changed |= self._keep_on_carpet(field)
@@ -272,6 +279,22 @@ class Ball:
             self.vx = 0.0
             self.vy = 0.0
         return changed
+
+
+_FIXTURES: list[tuple[FieldGeometry, tuple[tuple[float, float], ...], tuple[_Segment, ...]]] = []
+
+
+def _fixtures(
+    field: FieldGeometry,
+) -> tuple[tuple[tuple[float, float], ...], tuple[_Segment, ...]]:
+    """The posts and the net segments of ``field`` (frozen), made once for the last field
+    asked about instead of on every step."""
+    if _FIXTURES and _FIXTURES[0][0] is field:
+        _, posts, nets = _FIXTURES[0]
+        return posts, nets
+    posts, nets = field.posts(), _net_segments(field)
+    _FIXTURES[:] = [(field, posts, nets)]
+    return posts, nets
 
 
 def _net_segments(field: FieldGeometry) -> tuple[_Segment, ...]:
