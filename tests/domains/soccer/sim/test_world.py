@@ -265,3 +265,26 @@ def test_the_feet_the_ball_meets_move_with_the_body_at_their_own_speed() -> None
             assert (vx, vy) == ((x - before[leg][0]) / TICK, (y - before[leg][1]) / TICK)
             moving += math.hypot(vx, vy) > 0.05
     assert moving > 50, "the swing foot is faster than the body"
+
+
+@pytest.mark.parametrize(
+    ("dx", "dy", "touch"),
+    [
+        (0.2, 0.0, False),
+        (0.0, -0.2, False),
+        (0.15, 0.15, False),
+        (0.14, 0.14, True),
+        (0.199, 0.0, True),
+    ],
+)
+def test_robots_touch_when_their_centres_are_closer_than_two_radii(
+    dx: float, dy: float, touch: bool
+) -> None:
+    world = playing_world()
+    a, b = world.robots["A2"], world.robots["B2"]
+    a.body.place(0.0, 0.0, 0.0)
+    b.body.place(dx, dy, math.pi)
+    world._collide_robots()
+    assert (("A2", "B2") in world._touching) is touch
+    distance = math.hypot(b.body.x - a.body.x, b.body.y - a.body.y)
+    assert distance == pytest.approx(max(math.hypot(dx, dy), 0.2))

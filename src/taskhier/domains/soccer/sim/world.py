@@ -391,11 +391,21 @@ class World:
         fall."""
         active = [r for r in self.robots.values() if not r.penalised]
         touching: set[tuple[str, str]] = set()
+        reach = 2 * ROBOT_RADIUS
         for i, a in enumerate(active):
+            a_body = a.body
             for b in active[i + 1 :]:
-                dx, dy = b.body.x - a.body.x, b.body.y - a.body.y
+                b_body = b.body
+                # Apart by the reach along x or y: hypot(dx, dy) >= |dx| in floating point
+                # too, so the overlap below would not be positive (most pairs, most ticks).
+                dx = b_body.x - a_body.x
+                if dx >= reach or dx <= -reach:
+                    continue
+                dy = b_body.y - a_body.y
+                if dy >= reach or dy <= -reach:
+                    continue
                 distance = math.hypot(dx, dy)
-                overlap = 2 * ROBOT_RADIUS - distance
+                overlap = reach - distance
                 if overlap <= 0:
                     continue
                 touching.add((a.name, b.name))
