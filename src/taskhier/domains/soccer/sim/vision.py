@@ -425,8 +425,8 @@ class Vision:
             (i, distance) for i, distance in zip(visible, d, strict=True) if distance <= line_range
         ]
         if len(near) > MAX_LINE_POINTS:
-            chosen = np.sort(self.rng.choice(len(near), MAX_LINE_POINTS, replace=False))
-            near = [near[j] for j in chosen.tolist()]
+            chosen = self.rng.choice(len(near), MAX_LINE_POINTS, replace=False).tolist()
+            near = [near[j] for j in sorted(chosen)]  # sorted() is np.sort's order, cheaper
         xs, ys = features.points_x, features.points_y
         x, y, heading, head_yaw = view.x, view.y, view.heading, view.head_yaw
         hypot, atan2, pi, tau = math.hypot, math.atan2, _PI, _TAU
