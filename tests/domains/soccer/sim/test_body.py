@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+import random
 from collections.abc import Callable, Mapping
 
 import pytest
@@ -520,3 +521,33 @@ def test_the_feet_follow_the_body_wherever_it_is_moved() -> None:
         move()
         assert body.feet() == expected(stance)
         assert (body.foot_pose("L"), body.foot_pose("R")) == expected(stance)
+
+
+def test_the_one_sole_support_test_is_the_slab_test_of_a_point() -> None:
+    """On one foot the support polygon is that sole: the COP is inside exactly when the
+    general segment test (through `_clip_slab`, both ends at the sole's centre) says so."""
+    from taskhier.domains.soccer.sim.body import _HALF_X, _HALF_Y, SOLE_CENTRE, _clip_slab
+
+    rng = random.Random(11)
+    body = RobotBody()
+    outside = 0
+    for _ in range(3000):
+        th = rng.uniform(-math.pi, math.pi)
+        hyp = rng.uniform(-0.5, 0.5)
+        left = (rng.uniform(-0.1, 0.1), rng.uniform(-0.1, 0.1), th - hyp)
+        right = (rng.uniform(-0.1, 0.1), rng.uniform(-0.1, 0.1), th + hyp)
+        body.cop_x, body.cop_y = rng.uniform(-0.15, 0.15), rng.uniform(-0.15, 0.15)
+        trig = (math.cos(left[2]), math.sin(left[2]), math.cos(right[2]), math.sin(right[2]))
+        for wl, (fx, fy, yaw), mirror in ((1.0, left, 1.0), (0.0, right, -1.0)):
+            c, s = math.cos(yaw), math.sin(yaw)
+            cx0, cy0 = SOLE_CENTRE[0], mirror * SOLE_CENTRE[1]
+            px = body.cop_x - (fx + c * cx0 - s * cy0)
+            py = body.cop_y - (fy + s * cx0 + c * cy0)
+            u, v = c * px + s * py, -s * px + c * py
+            lo, hi = _clip_slab(0.0, 1.0, u, 0.0, _HALF_X)
+            lo, hi = _clip_slab(lo, hi, v, 0.0, _HALF_Y)
+            expected = None if lo <= hi else ("front" if u > 0.0 else "back")
+            got = body._outside_support(math.cos(th), math.sin(th), left, right, trig, wl)
+            assert got == expected
+            outside += got is not None
+    assert 500 < outside < 5500, "both inside and outside"

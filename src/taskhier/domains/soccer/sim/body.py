@@ -442,30 +442,33 @@ class RobotBody:
         ``c``, ``s``: the heading's cosine and sine; ``trig``: the feet's (:func:`_foot_trig`)."""
         cx0, cy0 = SOLE_CENTRE
         cl, sl, cr, sr = trig
-        if wl >= 1.0:
-            ax = left_foot[0] + cl * cx0 - sl * cy0
-            ay = left_foot[1] + sl * cx0 + cl * cy0
-            ex = ey = 0.0
-            cy_, sy_ = cl, sl
-        elif wl <= 0.0:
-            ax = right_foot[0] + cr * cx0 + sr * cy0
-            ay = right_foot[1] + sr * cx0 - cr * cy0
-            ex = ey = 0.0
-            cy_, sy_ = cr, sr
-        else:
-            lcx = left_foot[0] + cl * cx0 - sl * cy0
-            lcy = left_foot[1] + sl * cx0 + cl * cy0
-            ax = right_foot[0] + cr * cx0 + sr * cy0
-            ay = right_foot[1] + sr * cx0 - cr * cy0
-            ex = lcx - ax
-            ey = lcy - ay
-            cy_, sy_ = c, s
+        if wl >= 1.0 or wl <= 0.0:
+            # One sole: the segment below is a point, and the slab tests come down to this.
+            if wl >= 1.0:
+                px = self.cop_x - (left_foot[0] + cl * cx0 - sl * cy0)
+                py = self.cop_y - (left_foot[1] + sl * cx0 + cl * cy0)
+                cy_, sy_ = cl, sl
+            else:
+                px = self.cop_x - (right_foot[0] + cr * cx0 + sr * cy0)
+                py = self.cop_y - (right_foot[1] + sr * cx0 - cr * cy0)
+                cy_, sy_ = cr, sr
+            u = cy_ * px + sy_ * py
+            v = -sy_ * px + cy_ * py
+            if abs(u) <= _HALF_X and abs(v) <= _HALF_Y:
+                return None
+            return "front" if u > 0.0 else "back"
+        lcx = left_foot[0] + cl * cx0 - sl * cy0
+        lcy = left_foot[1] + sl * cx0 + cl * cy0
+        ax = right_foot[0] + cr * cx0 + sr * cy0
+        ay = right_foot[1] + sr * cx0 - cr * cy0
+        ex = lcx - ax
+        ey = lcy - ay
         px = self.cop_x - ax
         py = self.cop_y - ay
-        u = cy_ * px + sy_ * py
-        v = -sy_ * px + cy_ * py
-        du = cy_ * ex + sy_ * ey
-        dv = -sy_ * ex + cy_ * ey
+        u = c * px + s * py
+        v = -s * px + c * py
+        du = c * ex + s * ey
+        dv = -s * ex + c * ey
         # Is there a point of the segment [0, (du, dv)] within the (inflated) sole of the COP?
         lo, hi = _clip_slab(0.0, 1.0, u, du, _HALF_X)
         lo, hi = _clip_slab(lo, hi, v, dv, _HALF_Y)
