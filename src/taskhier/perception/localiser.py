@@ -930,9 +930,17 @@ class LazyPoseEstimate:
     out on first read and kept. It holds the belief's arrays, which the filter replaces but
     never changes in place, so a late read gives what :meth:`Localiser.estimate` would have
     given then. It reads like the estimate (fields, indexing, equality, ``repr``), and
-    ``item()`` is the estimate itself (a trace records that)."""
+    ``item()`` is the estimate itself (a trace records that). The fields are slots, filled
+    when the estimate is worked out: a controller reads them every tick, and after the first
+    read each is a plain attribute look-up."""
 
-    __slots__ = ("_source", "_value")
+    __slots__ = ("_source", "_value", "block", "spread", "theta", "x", "y")
+
+    x: float
+    y: float
+    theta: float
+    spread: float
+    block: LocaliserBlock
 
     def __init__(self, localiser: Localiser) -> None:
         self._source: tuple[Any, ...] | None = (
@@ -955,27 +963,14 @@ class LazyPoseEstimate:
             localiser, *belief = self._source
             value = self._value = localiser._estimate_of(*belief)
             self._source = None
+            self.x, self.y, self.theta, self.spread, self.block = value
         return value
 
-    @property
-    def x(self) -> float:
-        return self.item().x
-
-    @property
-    def y(self) -> float:
-        return self.item().y
-
-    @property
-    def theta(self) -> float:
-        return self.item().theta
-
-    @property
-    def spread(self) -> float:
-        return self.item().spread
-
-    @property
-    def block(self) -> LocaliserBlock:
-        return self.item().block
+    def __getattr__(self, name: str) -> Any:
+        """A field read before the estimate was worked out (the slot is empty until then)."""
+        if name in PoseEstimate._fields:
+            return getattr(self.item(), name)
+        raise AttributeError(f"{type(self).__name__!r} object has no attribute {name!r}")
 
     def __iter__(self) -> Iterator[Any]:
         return iter(self.item())
