@@ -344,6 +344,7 @@ class Localiser:
         turned: list[float] = []
         line_distances: list[float] = []
         line_bearings: list[float] = []
+        post_at: list[int] = []
         label_rows = self._label_rows
         lines = self._lines
         for seen in sightings:
@@ -355,6 +356,8 @@ class Localiser:
                 continue
             row = label_rows.get((kind, seen.ident, seen.side if kind == "post" else None))
             if row is not None:
+                if kind == "post":
+                    post_at.append(len(rows))
                 rows.append(row)
                 near.append(float(seen.distance))
                 turned.append(float(seen.bearing))
@@ -373,8 +376,8 @@ class Localiser:
         there = here
         fit_here = log_like[:points].sum(axis=0) if points else here
         fit_there = fit_here
-        posts = np.flatnonzero(self._label_is_post[labels])
-        if self._centre is not None and len(posts):
+        if self._centre is not None and post_at:
+            posts = np.array(post_at, dtype=np.intp)
             # Lines, corners and the circle look the same from the mirrored pose: only the
             # posts are scored again, from there.
             cx, cy = self._centre
