@@ -188,11 +188,11 @@ class FieldFeatures:
         )
 
 
-@dataclass(frozen=True)
-class CameraPose:
+class CameraPose(NamedTuple):
     """Where an image is taken from: the pelvis's ground point ``(x, y)`` and heading, the
     head's yaw, the camera's height and the pitch of the head (positive down) plus the
-    torso's tilt (a fallen robot's ±π/2)."""
+    torso's tilt (a fallen robot's ±π/2). A named tuple: one is made per image, and a tuple
+    is built three times faster than a frozen dataclass."""
 
     x: float
     y: float
