@@ -64,7 +64,7 @@ OTHER = "other (outside taskhier)"
 
 def area_of(filename: str) -> str | None:
     """The area of a taskhier file (None for a file outside taskhier)."""
-    if filename.startswith(GENERATED) or filename.endswith(">"):
+    if filename.startswith(GENERATED) or (filename.endswith(">") and filename[0] != "<"):
         return "engine: generated code"  # py-spy keeps the unit's name after its last "/"
     filename = "/" + filename  # py-spy names a file from its import root (taskhier/...)
     if "/taskhier/" not in filename:
