@@ -220,13 +220,7 @@ class Localiser:
         self._lines = field.distance_map if field.lines or field.circle_radius else None
         self._summary_memo: tuple[Any, ...] | None = None
         self._trig: tuple[tuple[FloatArray, FloatArray], ...] = ()
-        self._scratch_rows: FloatArray = np.empty((4, self.n))
-        self._scratch_trig: FloatArray = np.empty((2, self.n))
-        self._scratch_angles: FloatArray = np.empty(self.n)
-        self._scratch_means: FloatArray = np.empty((4, 1))
-        centre = self._centre or (0.0, 0.0)
         self._along_signs: FloatArray = np.array([1.0, -1.0]).reshape(2, 1, 1, 1)
-        self._doubled_centre: FloatArray = np.array([[2 * centre[0]], [2 * centre[1]]])
         self._unmirrored: tuple[FloatArray, FloatArray] | None = None
         self._split: tuple[FloatArray, FloatArray, FloatArray, FloatArray, FloatArray] | None = None
         self.reset()
@@ -725,57 +719,45 @@ class Localiser:
         mirror: FloatArray,
         pending: tuple[float, float, float, float, float],
     ) -> tuple[float, float, float, float, float]:
-        """:meth:`_summary_of` by moving every particle: the same operations on the same
-        values as moving x, y and the heading one array at a time (so the same bits), but on
-        rows of a few scratch arrays, in about half as many numpy calls. Rows 0-1 of the
-        scratch hold the moved positions, rows 2-3 their mirror images."""
-        rows = self._scratch_rows
+        """:meth:`_summary_of` by moving every particle. The same operations on the same
+        values as ``x + c·dx - s·dy`` and so on (so the same bits), written with in-place
+        temporaries and ``np.dot``, which cost less per call than new arrays and ``@``."""
         dx, dy, dtheta, _, _ = pending
+        trig = self._trig_rows(theta)
         if dx or dy or dtheta:
-            trig = self._trig_rows(theta)
-            np.multiply(trig, dx, rows[:2])
-            rows[0] += x
-            rows[1] += y
-            turn = trig[::-1] * dy
-            rows[0] -= turn[0]
-            rows[1] += turn[1]
-            headings = self._scratch_angles
-            np.add(theta, dtheta, headings)
+            c, s = trig[0], trig[1]
+            moved_x = c * dx
+            moved_x += x
+            moved_x -= s * dy
+            moved_y = s * dx
+            moved_y += y
+            moved_y += c * dy
+            x, y = moved_x, moved_y
+            headings = theta + dtheta
             headings += math.pi
-            np.remainder(headings, 2.0 * math.pi, headings)
+            headings %= 2.0 * math.pi
             headings -= math.pi
-            trig = self._scratch_trig
-            np.cos(headings, trig[0])
-            np.sin(headings, trig[1])
+            cos, sin = np.cos(headings), np.sin(headings)
         else:
-            rows[0] = x
-            rows[1] = y
-            trig = self._trig_rows(theta)
+            cos, sin = trig[0], trig[1]
         dot = np.dot
         if self._centre is None:
-            mx, my = float(dot(w, rows[0])), float(dot(w, rows[1]))
-            s, c = float(dot(w, trig[1])), float(dot(w, trig[0]))
-            gaps = rows[:2]
-            gaps[0] -= mx
-            gaps[1] -= my
-            gaps *= gaps
-            var = float(dot(w, gaps[0] + gaps[1]))
+            mx, my = float(dot(w, x)), float(dot(w, y))
+            sum_s, sum_c = float(dot(w, sin)), float(dot(w, cos))
+            var = float(dot(w, _squared_distance(x, y, mx, my)))
         else:
-            np.subtract(self._doubled_centre, rows[:2], rows[2:])
+            cx, cy = self._centre
             here, there, signed = self._weight_split(w, mirror)
-            mx = float(dot(here, rows[0])) + float(dot(there, rows[2]))
-            my = float(dot(here, rows[1])) + float(dot(there, rows[3]))
-            s, c = float(dot(signed, trig[1])), float(dot(signed, trig[0]))
-            means = self._scratch_means
-            means[:, 0] = (mx, my, mx, my)
-            rows -= means
-            rows *= rows
-            rows[0] += rows[1]
-            rows[2] += rows[3]
-            var = float(dot(here, rows[0]))
-            var += float(dot(there, rows[2]))
-        heading_spread = math.sqrt(-2.0 * math.log(min(1.0, max(math.hypot(s, c), 1e-300))))
-        return mx, my, math.atan2(s, c), math.sqrt(max(0.0, var)), heading_spread
+            mirror_x = 2 * cx - x
+            mirror_y = 2 * cy - y
+            mx = float(dot(here, x)) + float(dot(there, mirror_x))
+            my = float(dot(here, y)) + float(dot(there, mirror_y))
+            sum_s, sum_c = float(dot(signed, sin)), float(dot(signed, cos))
+            var = float(dot(here, _squared_distance(x, y, mx, my)))
+            var += float(dot(there, _squared_distance(mirror_x, mirror_y, mx, my)))
+        spread = math.sqrt(max(0.0, var))
+        heading_spread = math.sqrt(-2.0 * math.log(min(1.0, max(math.hypot(sum_s, sum_c), 1e-300))))
+        return mx, my, math.atan2(sum_s, sum_c), spread, heading_spread
 
     def _belief_moments(
         self, x: FloatArray, y: FloatArray, theta: FloatArray, w: FloatArray, mirror: FloatArray
@@ -1008,6 +990,16 @@ def _moved(
         return x, y, theta
     c, s = np.cos(theta), np.sin(theta)
     return x + c * dx - s * dy, y + s * dx + c * dy, _wrap(theta + dtheta)
+
+
+def _squared_distance(x: FloatArray, y: FloatArray, mx: float, my: float) -> FloatArray:
+    """``(x - mx)² + (y - my)²``, in place on two temporaries."""
+    gap_x = x - mx
+    gap_x *= gap_x
+    gap_y = y - my
+    gap_y *= gap_y
+    gap_x += gap_y
+    return gap_x
 
 
 def _wrap(angle: FloatArray) -> FloatArray:
