@@ -35,6 +35,20 @@ def test_the_grid_agrees_with_the_exact_distance() -> None:
     assert grid(np.array([20.0]), np.array([20.0]))[0] >= 1.0, "far off the grid: far from lines"
 
 
+def test_points_stacked_in_any_shape_read_the_grid_one_by_one() -> None:
+    grid = field_map(DEFAULT_FIELD).distance_map
+    rng = np.random.default_rng(1)
+    points = np.stack((rng.uniform(-5.0, 5.0, (3, 7)), rng.uniform(-4.0, 4.0, (3, 7))))
+    found = grid.at(points)
+    assert found.shape == (3, 7)
+    for i, j in np.ndindex(3, 7):
+        x, y = points[:, i, j]
+        assert found[i, j] == grid(np.array([x]), np.array([y]))[0]
+        assert abs(found[i, j] - exact(x, y)) <= grid.resolution / math.sqrt(2) + 1e-9 or (
+            abs(x) > 3.5 or abs(y) > 2.5
+        )
+
+
 def test_one_grid_serves_every_map_of_the_same_field() -> None:
     assert field_map(DEFAULT_FIELD).distance_map is field_map(DEFAULT_FIELD).distance_map
 

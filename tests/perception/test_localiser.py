@@ -333,6 +333,21 @@ def test_a_lazy_estimate_is_the_estimate_of_when_it_was_taken() -> None:
     assert lazy.item() is lazy.item() and repr(lazy) == repr(then)
 
 
+def test_a_lazy_estimate_read_field_first_is_the_estimate_of_when_it_was_taken() -> None:
+    localiser = Localiser(MAP, rng=3)
+    localiser.reset(KICKOFF, spread=0.3)
+    localiser.predict((0.02, 0.0, 0.01))
+    lazy = localiser.lazy_estimate()
+    then = localiser.estimate()
+    localiser.predict((0.05, 0.01, 0.05))
+    localiser.update([post(KICKOFF, "yellow", "left")])
+    # The first read is a field (the slots are empty until the estimate is worked out).
+    assert lazy.theta == then.theta and lazy.block == then.block
+    assert (lazy.x, lazy.y, lazy.spread) == (then.x, then.y, then.spread)
+    with pytest.raises(AttributeError, match="no attribute 'heading'"):
+        _ = lazy.heading
+
+
 def test_a_belief_left_alone_gives_the_same_summary_again() -> None:
     localiser = Localiser(MAP, rng=4)
     localiser.reset(KICKOFF, spread=0.3)
