@@ -320,14 +320,24 @@ class Localiser:
         noise = self.rng.standard_normal((3, self.n))
         step_sigma = math.sqrt(self.translation_noise * walked)
         turn_sigma = math.sqrt(self.rotation_noise * turned + self.drift_noise * walked)
-        ddx = dx + step_sigma * noise[0]
-        ddy = dy + step_sigma * noise[1]
+        # x + c·Δx - s·Δy and so on, with in-place temporaries (the same values).
+        ddx = step_sigma * noise[0]
+        ddx += dx
+        ddy = step_sigma * noise[1]
+        ddy += dy
         theta = self._theta
         c, s = self._cos_sin(theta)
-        self._x = self._x + c * ddx - s * ddy
-        self._y = self._y + s * ddx + c * ddy
+        x = c * ddx
+        x += self._x
+        x -= s * ddy
+        y = s * ddx
+        y += self._y
+        y += c * ddy
+        self._x, self._y = x, y
         # Headings are wrapped when resampled (sine and cosine do not mind meanwhile).
-        self._theta = theta + dtheta + turn_sigma * noise[2]
+        turned_by = theta + dtheta
+        turned_by += turn_sigma * noise[2]
+        self._theta = turned_by
 
     # ------------------------------------------------------------------ measurement
     def update(self, sightings: Iterable[Observation]) -> int:
@@ -410,7 +420,9 @@ class Localiser:
         mirror = self._mirror
         exp_here = np.exp(here)
         exp_there = exp_here if there is here else np.exp(there)
-        fit = float(self._w @ (self._one_minus(mirror) * exp_here + mirror * exp_there))
+        expected = self._one_minus(mirror) * exp_here
+        expected += mirror * exp_there
+        fit = float(np.dot(self._w, expected))
         self._quality += self._quality_smoothing * (fit - self._quality)
 
     def _weigh(self, here: FloatArray, there: FloatArray) -> None:
@@ -423,10 +435,15 @@ class Localiser:
         exp_here = np.exp(here - top)
         exp_there = exp_here if same else np.exp(there - top)
         as_is = self._one_minus(mirror) * exp_here
-        mixed = as_is + mirror * exp_there
+        mixed = mirror * exp_there
+        mixed += as_is
         weights = prior * mixed
         mass = weights.sum()
-        self._w = weights / mass if mass > 0.0 else np.full(self.n, 1.0 / self.n)
+        if mass > 0.0:
+            weights /= mass
+            self._w = weights
+        else:
+            self._w = np.full(self.n, 1.0 / self.n)
         positive = mixed > 0.0
         mirror = np.where(positive, 1.0 - as_is / np.where(positive, mixed, 1.0), mirror)
         flip = mirror > 0.5
@@ -654,7 +671,7 @@ class Localiser:
     @property
     def effective_size(self) -> float:
         """Effective sample size 1 / Σw², between 1 and N."""
-        return float(1.0 / (self._w @ self._w))
+        return float(1.0 / np.dot(self._w, self._w))
 
     @property
     def particles(self) -> FloatArray:
