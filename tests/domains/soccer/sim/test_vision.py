@@ -10,6 +10,8 @@ from taskhier.domains.soccer.sim.field import DEFAULT_FIELD
 from taskhier.domains.soccer.sim.vision import (
     BOTTOM_CAMERA,
     MAX_LINE_POINTS,
+    OCCLUDER_HEIGHT,
+    OCCLUDER_RADIUS,
     TOP_CAMERA,
     Camera,
     CameraPose,
@@ -17,6 +19,7 @@ from taskhier.domains.soccer.sim.vision import (
     Noise,
     Vision,
     WorldObject,
+    _hidden,
 )
 
 BALL = 0.0325
@@ -233,6 +236,22 @@ def visible_line_points_brute_force(
     return out
 
 
+def every_blocker(
+    view: CameraPose, robots: list[tuple[float, float]]
+) -> list[tuple[float, float, float, float]]:
+    """(distance, bearing, angular half-width, top elevation) of every robot not under the
+    camera, none left out."""
+    out = []
+    for ox, oy in robots:
+        d = math.hypot(ox - view.x, oy - view.y)
+        if d > OCCLUDER_RADIUS:
+            bearing = math.atan2(oy - view.y, ox - view.x) - view.heading
+            bearing = (bearing + math.pi) % (2 * math.pi) - math.pi
+            width = math.asin(min(1.0, OCCLUDER_RADIUS / d))
+            out.append((d, bearing, width, math.atan2(OCCLUDER_HEIGHT - view.height, d)))
+    return out
+
+
 def test_line_points_hidden_by_robots_are_those_behind_one_whoever_is_skipped() -> None:
     # Robots clear of the image, or beyond every line point, skip the occlusion test; the
     # points left must be exactly those a test of every robot against every point leaves,
@@ -240,16 +259,17 @@ def test_line_points_hidden_by_robots_are_those_behind_one_whoever_is_skipped() 
     eyes = vision()
     features = FieldFeatures.of(DEFAULT_FIELD)
     rng = np.random.default_rng(5)
-    hidden_some = 0
+    hidden_some = skipped = 0
     for trial in range(300):
         x, y, heading = rng.uniform(-3, 3), rng.uniform(-2, 2), rng.uniform(-math.pi, math.pi)
         pitch = rng.uniform(-0.2, 0.8)
         view = CameraPose(x, y, heading, rng.uniform(-1.5, 1.5), pitch, 0.48)
         tilts = eyes.camera.tilts if trial % 3 == 0 else (eyes.camera.tilts[trial % 2],)
         robots = [(x + rng.uniform(-3, 3), y + rng.uniform(-3, 3)) for _ in range(5)]
-        blockers = eyes._blockers(view, robots)
+        blockers, everyone = eyes._blockers(view, robots), every_blocker(view, robots)
+        skipped += len(blockers) < len(everyone)
         found, distances = eyes._ground_points(view, tilts, blockers, features, 2.5)
-        expected = visible_line_points_brute_force(eyes, view, tilts, features, 2.5, blockers)
+        expected = visible_line_points_brute_force(eyes, view, tilts, features, 2.5, everyone)
         assert found == expected
         assert distances == pytest.approx(
             [math.hypot(features.line_x[i] - x, features.line_y[i] - y) for i in found],
@@ -257,4 +277,24 @@ def test_line_points_hidden_by_robots_are_those_behind_one_whoever_is_skipped() 
         )
         unblocked, _ = eyes._ground_points(view, tilts, [], features, 2.5)
         hidden_some += len(unblocked) > len(found)
-    assert hidden_some > 10
+    assert hidden_some > 10 and skipped > 10
+
+
+def test_robots_clear_of_the_image_hide_nothing_in_it() -> None:
+    # The robots whose cone misses the image are left out of the blockers: for anything
+    # inside the image's side edges, hidden or not must be what every robot would say.
+    eyes = vision()
+    rng = np.random.default_rng(7)
+    half_width = eyes.camera.horizontal_fov / 2
+    hidden = 0
+    for _ in range(2000):
+        x, y, heading = rng.uniform(-3, 3), rng.uniform(-2, 2), rng.uniform(-math.pi, math.pi)
+        view = CameraPose(x, y, heading, rng.uniform(-1.5, 1.5), 0.2, 0.48)
+        robots = [(x + rng.uniform(-2, 2), y + rng.uniform(-2, 2)) for _ in range(5)]
+        bearing = view.head_yaw + rng.uniform(-half_width, half_width)
+        bearing = (bearing + math.pi) % (2 * math.pi) - math.pi
+        distance, top = rng.uniform(0.2, 4.0), rng.uniform(0.0, 0.6)
+        culled = _hidden(view, eyes._blockers(view, robots), distance, bearing, top)
+        assert culled == _hidden(view, every_blocker(view, robots), distance, bearing, top)
+        hidden += culled
+    assert hidden > 50

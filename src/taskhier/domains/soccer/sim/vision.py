@@ -59,8 +59,9 @@ LINE_SPACING = 0.1
 MAX_LINE_POINTS = 8
 #: The centre circle is recognised when at least this many of its points are in the image.
 CIRCLE_MIN_POINTS = 6
-#: Angle (rad) by which a robot's cone must miss the image's for the line points to skip its
-#: occlusion test: far above the rounding of the dot-product tests (about 1e-14 rad).
+#: Angle (rad) by which a robot's cone must miss the image's for everything in the image to
+#: skip its occlusion test: far above the rounding of the angle and dot-product tests (about
+#: 1e-14 rad).
 _CONE_SLACK = 1e-6
 
 FloatArray = npt.NDArray[np.float64]
@@ -359,10 +360,14 @@ class Vision:
     def _blockers(
         self, view: CameraPose, occluders: Sequence[tuple[float, float]]
     ) -> list[tuple[float, float, float, float]]:
-        """Per occluding robot: (distance, bearing, angular half-width, top elevation)."""
+        """Per occluding robot that can hide something in the image: (distance, bearing,
+        angular half-width, top elevation). A robot whose cone misses the image's by more
+        than any rounding hides nothing that passed the image's side test (everything that
+        is tested against the robots has): it is left out."""
         out = []
-        x, y, heading = view.x, view.y, view.heading
+        x, y, heading, head_yaw = view.x, view.y, view.heading, view.head_yaw
         rise = OCCLUDER_HEIGHT - view.height
+        half_width = self.camera.horizontal_fov / 2
         hypot, atan2, asin, pi, tau = math.hypot, math.atan2, math.asin, _PI, _TAU
         for ox, oy in occluders:
             dx, dy = ox - x, oy - y
@@ -370,7 +375,10 @@ class Vision:
             if d <= OCCLUDER_RADIUS:
                 continue
             bearing = (atan2(dy, dx) - heading + pi) % tau - pi  # _wrap, written out
-            out.append((d, bearing, asin(min(1.0, OCCLUDER_RADIUS / d)), atan2(rise, d)))
+            width = asin(min(1.0, OCCLUDER_RADIUS / d))
+            if abs((bearing - head_yaw + pi) % tau - pi) > half_width + width + _CONE_SLACK:
+                continue
+            out.append((d, bearing, width, atan2(rise, d)))
         return out
 
     def _report(
@@ -498,9 +506,9 @@ class Vision:
         distances: list[float] = d[mask].tolist()
         cones = []
         for bd, bb, width, _ in blockers:
-            # A robot beyond every point, or whose cone misses the image's by more than any
-            # rounding, hides none of them: its test below would hide no point.
-            if bd >= reach or abs(_wrap(bb - view.head_yaw)) > half_width + width + _CONE_SLACK:
+            # A robot beyond every point hides none of them (one clear of the image is not
+            # among the blockers): its test below would hide no point.
+            if bd >= reach:
                 continue
             direction = view.heading + bb
             cones.append((bd, math.cos(direction), math.sin(direction), math.cos(width)))
