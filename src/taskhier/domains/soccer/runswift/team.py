@@ -101,6 +101,10 @@ class RunswiftRobot:
         self._teammates = senses[(prefix, "Teammates")]
         self._role = self.engine.instance(f"GameController/Player{player}/Role")
         self._walk_key = prefix + WALK_REQUEST
+        cut = len(prefix)
+        self._joint_of = {e: e[cut:] for e in self.hierarchy.effectors(self.hierarchy.root)}
+        """Each effector of the hierarchy by the joint name the world knows it by (made once:
+        a slice of every effector every tick cost a new string and its hash)."""
 
     def connect(self, transport: Transport) -> None:
         """Send from now on over ``transport`` (what was heard is kept)."""
@@ -122,8 +126,8 @@ class RunswiftRobot:
         command = self.engine.tick(sensors)
         sensors[prefix + WALK_REQUEST_SENSOR] = command.pop(self._walk_key, None)
         sent = self.link.send(now, self._report()) if self.link.ready(now) else None
-        cut = len(prefix)
-        targets = {effector[cut:]: value for effector, value in command.items()}
+        joint_of = self._joint_of
+        targets = {joint_of[effector]: value for effector, value in command.items()}
         return JointCommand(targets, self._camera(), () if sent is None else (sent,))
 
     def _report(self) -> Report:
