@@ -23,7 +23,7 @@ from taskhier.domains.soccer.comms import TeammateBoard
 from taskhier.domains.soccer.gamecontroller.protocol import GameControlData, GameState
 from taskhier.domains.soccer.gamecontroller.receiver import GameStateReceiver
 from taskhier.domains.soccer.nao import Ends, FallDetector
-from taskhier.domains.soccer.nao.kinematics import foot_position
+from taskhier.domains.soccer.nao.kinematics import leg_stance
 from taskhier.domains.soccer.nao.odometry import Odometer
 from taskhier.domains.soccer.nao.places import DEFENDING, KICKOFF, RETURN_HEADING, START_X
 from taskhier.domains.soccer.nao.robots import SeenRobots
@@ -112,7 +112,7 @@ class GameInfo(NamedTuple):
 
     @property
     def block(self) -> str:
-        return self.state.name
+        return self.state._name_
 
     def __repr__(self) -> str:
         extra = ", penalised" if self.penalised else ""
@@ -225,7 +225,7 @@ def game_state(team_number: int) -> Module:
         inputs=("game_packets", "time"),
         memory=lambda: GameStateReceiver(team_number),
         observe=observe,
-        partition=lambda state: state.name,
+        partition=lambda state: state._name_,
         doc="the game state from the GameController packets",
     )
 
@@ -271,8 +271,7 @@ def ball_tracker(game: Module, motion: Module) -> Module:
             if seen.kind == "ball":
                 m.update(seen.distance, seen.bearing)
         estimate = m.estimate(KICKABLE, NEAR)
-        lx, ly, _, _ = foot_position("L", joints)
-        rx, ry, _, _ = foot_position("R", joints)
+        lx, ly, _, rx, ry, _, _, _ = leg_stance(joints)
         return Ball(estimate, estimate.x - 0.5 * (lx + rx), estimate.y - 0.5 * (ly + ry))
 
     return Module(

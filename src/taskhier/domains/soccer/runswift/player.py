@@ -56,7 +56,7 @@ def situation_module(senses: Senses) -> Module:
         "Situation",
         inputs=(senses.game, senses.fallen),
         observe=lambda info, fallen: player_labels(
-            PlayerState(info.state.name, info.penalised, fallen is not None, "")
+            PlayerState(info.state._name_, info.penalised, fallen is not None, "")
         ),
         doc="the player's mode by its policy: getup, stand_still, ready, role or stand",
     )
@@ -111,7 +111,9 @@ def player_module(
     return Module(
         "Player",
         inputs=(senses.game, "GetUp", senses.ball),
-        observe=lambda info, busy, b: PlayerState(info.state.name, info.penalised, busy, b.block),
+        observe=lambda info, busy, b: PlayerState(
+            info.state._name_, info.penalised, busy, b.estimate.block
+        ),
         actions=tuple(modes.values()),
         policy=player_tree.as_policy(),
         doc="react to the robot's game state: walk in, stand, play, get up",
