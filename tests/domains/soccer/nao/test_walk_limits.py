@@ -46,3 +46,26 @@ def test_power_mode_slows_down_before_a_sharp_turn() -> None:
     assert limit_command(0.10, 0.0, 0.3, 1.0, current=(0.04, 0.0, 0.3)) == pytest.approx(
         (0.10, 0.0, 0.3)
     )
+
+
+def test_the_clamps_are_max_of_min_to_the_bit() -> None:
+    import math
+    import random
+
+    def reference(f: float, le: float, t: float, power: float) -> tuple[float, float, float]:
+        lim = forward_limit(power)
+        return (
+            max(-lim, min(lim, f)),
+            max(-MAX_LEFT, min(MAX_LEFT, le)),
+            max(-MAX_TURN, min(MAX_TURN, t)),
+        )
+
+    rng = random.Random(12)
+    odd = [0.0, -0.0, math.nan, math.inf, -math.inf, MAX_LEFT, -MAX_TURN]
+    for _ in range(3000):
+        f, le, t = (
+            rng.choice(odd) if rng.random() < 0.2 else rng.uniform(-0.5, 0.5) for _ in "flt"
+        )
+        got = limit_command(f, le, t, 0.3)
+        for a, b in zip(got, reference(f, le, t, 0.3), strict=True):
+            assert repr(a) == repr(b) and math.copysign(1.0, a) == math.copysign(1.0, b)

@@ -64,7 +64,7 @@ def limit_command(
     if not 0.0 <= power <= 1.0:
         raise ValueError(f"walk power must be in [0, 1], got {power!r}")
     powered = power >= POWER_MODE
-    lim_f = forward_limit(power)
+    lim_f = power * POWER_FORWARD if powered else MAX_FORWARD
     if powered and abs(turn) > POWER_SAFE_TURN:
         moving = abs(current[0])
         safe = _power_safe_forward(power, turn)
@@ -72,18 +72,25 @@ def limit_command(
             forward = math.copysign(min(abs(forward), safe), forward)
             if moving > _power_safe_forward(power, current[2]):
                 turn = math.copysign(POWER_SAFE_TURN, turn)
-    forward = max(-lim_f, min(lim_f, forward))
-    left = max(-MAX_LEFT, min(MAX_LEFT, left))
-    turn = max(-MAX_TURN, min(MAX_TURN, turn))
-    sf = abs(forward) / lim_f
-    sl = abs(left) / MAX_LEFT
-    st = abs(turn) / MAX_TURN
+    # The clamps written out: max(lo, min(hi, v)) to the bit, -0.0 and NaN included
+    # (min keeps its first argument unless the second is smaller), without two calls each.
+    forward = forward if forward < lim_f else lim_f
+    forward = forward if forward > -lim_f else -lim_f
+    left = left if left < MAX_LEFT else MAX_LEFT
+    left = left if left > -MAX_LEFT else -MAX_LEFT
+    turn = turn if turn < MAX_TURN else MAX_TURN
+    turn = turn if turn > -MAX_TURN else -MAX_TURN
     if powered:
+        sf = abs(forward) / lim_f
+        sl = abs(left) / MAX_LEFT
         total = sf + sl
         if total > 1.0:
             forward *= sf / total
             left *= sl / total
     elif combined:
+        sf = abs(forward) / lim_f
+        sl = abs(left) / MAX_LEFT
+        st = abs(turn) / MAX_TURN
         total = sf + sl + st
         if total > MAX_TOTAL:
             forward *= sf / total
