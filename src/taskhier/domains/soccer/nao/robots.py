@@ -68,6 +68,8 @@ class SeenRobots:
     def nearest(self, now: float) -> tuple[float, float] | None:
         """``(distance, bearing)`` of the nearest confirmed robot seen within the memory, or
         None."""
+        if not self.tracks:
+            return None
         self.tracks = [
             t
             for t in self.tracks
