@@ -101,3 +101,31 @@ def test_bad_foreign_and_own_datagrams_are_counted_never_raised() -> None:
 def test_stale_after_must_be_positive() -> None:
     with pytest.raises(ValueError, match="stale_after"):
         TeammateBoard(TEAM, 1, stale_after=0.0)
+
+
+def test_the_nearest_ball_distance_is_the_smallest_ball_distance_at_any_moment() -> None:
+    import random
+
+    rng = random.Random(5)
+    for _ in range(200):
+        board = TeammateBoard(TEAM, rng.choice((1, 2)), stale_after=0.5)
+        for seq in range(rng.randrange(6)):
+            board.feed(
+                packet(
+                    rng.choice((1, 2, 3)),
+                    seq,
+                    seq * 0.2,
+                    rng.choice((None, rng.uniform(0.0, 5.0))),
+                    fallen=rng.random() < 0.2,
+                    penalised=rng.random() < 0.2,
+                ),
+                seq * 0.2,
+            )
+        now = rng.uniform(0.0, 2.0)
+        for among in (None, (1, 3), (2,), ()):
+            players = board.teammates if among is None else among
+            expected = min(
+                (board.ball_distance(p, now) for p in players if p != board.player),
+                default=math.inf,
+            )
+            assert board.nearest_ball_distance(now, among) == expected

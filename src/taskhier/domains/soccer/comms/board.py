@@ -107,6 +107,19 @@ class TeammateBoard:
         """The smallest :meth:`ball_distance` of the teammates ``among`` (default: all heard
         from); infinity if none knows."""
         players = self._last if among is None else among
-        return min(
-            (self.ball_distance(p, now) for p in players if p != self.player), default=math.inf
-        )
+        # ball_distance written out (the role decision asks every tick); ``best`` follows
+        # min(): the first value, then any smaller one, so NaN and -0.0 come out as there.
+        best: float | None = None
+        received_at, last, stale_after = self._received_at, self._last, self.stale_after
+        for p in players:
+            if p == self.player:
+                continue
+            received = received_at.get(p)
+            distance = math.inf
+            if received is not None and not now - received > stale_after:
+                report = last[p].report
+                if report.ball is not None and not report.fallen and not report.penalised:
+                    distance = report.ball.distance
+            if best is None or distance < best:
+                best = distance
+        return math.inf if best is None else best

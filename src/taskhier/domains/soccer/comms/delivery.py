@@ -161,6 +161,8 @@ class Inbox:
     def due(self, now: float) -> tuple[bytes, ...]:
         """The packets readable at ``now``, in arrival order (ties: in the order held): those
         that arrived by ``now`` and were not sent in the tick at ``now``."""
+        if not self._held or self._held[0].arrival > now + TOLERANCE:
+            return ()
         ready: list[_Held] = []
         later: list[_Held] = []
         while self._held and self._held[0].arrival <= now + TOLERANCE:
