@@ -54,7 +54,8 @@ class RoleState(NamedTuple):
 def role_distance(ball: Ball) -> float:
     """The ball distance the role decision uses: the tracker's estimate, even while the eye
     is off the ball (localising), until it is :data:`BALL_FORGOTTEN` s old."""
-    return math.inf if ball.estimate.age > BALL_FORGOTTEN else ball.distance
+    estimate = ball.estimate
+    return math.inf if estimate.age > BALL_FORGOTTEN else estimate.distance
 
 
 def algorithm_1(role_label: Callable[[RoleState], str]) -> Algorithm1:
@@ -99,7 +100,9 @@ class RolePolicy:
         label = (
             "goalie"
             if s.player == 1
-            else self.role_label(s._replace(role=last, last_role=last or "striker"))
+            else self.role_label(
+                RoleState(s.player, last, last or "striker", s.ball_dist, s.other_dist, s.mode)
+            )
         )
         inst.memory.role = label
         return self.roles[label]

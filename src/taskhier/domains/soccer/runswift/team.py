@@ -101,6 +101,21 @@ class RunswiftRobot:
         self._teammates = senses[(prefix, "Teammates")]
         self._role = self.engine.instance(f"GameController/Player{player}/Role")
         self._walk_key = prefix + WALK_REQUEST
+        self._frame_keys = tuple(
+            prefix + name
+            for name in (
+                "time",
+                "game_packets",
+                "joints",
+                "foot_sensors",
+                "imu",
+                "sightings",
+                "team_packets",
+            )
+        )
+        """The scoped sensor names a frame fills, in :meth:`act`'s order (made once, not
+        seven concatenations and their hashes every tick)."""
+        self._walk_sensor = prefix + WALK_REQUEST_SENSOR
         cut = len(prefix)
         self._joint_of = {e: e[cut:] for e in self.hierarchy.effectors(self.hierarchy.root)}
         """Each effector of the hierarchy by the joint name the world knows it by (made once:
@@ -114,17 +129,18 @@ class RunswiftRobot:
     def act(self, frame: SensorFrame) -> JointCommand:
         """One tick: the frame's readings, packets and messages go in as sensors, the
         hierarchy runs, then this robot's report goes out."""
-        sensors, prefix, now = self.sensors, self.prefix, frame.time
-        sensors["time"] = sensors[prefix + "time"] = now
-        sensors["game_packets"] = sensors[prefix + "game_packets"] = frame.game_packets
-        sensors[prefix + "joints"] = frame.joints
-        sensors[prefix + "foot_sensors"] = frame.foot_sensors
-        sensors[prefix + "imu"] = frame.imu
-        sensors[prefix + "sightings"] = frame.sightings
-        sensors[prefix + "team_packets"] = frame.team_packets
+        sensors, now = self.sensors, frame.time
+        time, game, joints, feet, imu, sightings, team = self._frame_keys
+        sensors["time"] = sensors[time] = now
+        sensors["game_packets"] = sensors[game] = frame.game_packets
+        sensors[joints] = frame.joints
+        sensors[feet] = frame.foot_sensors
+        sensors[imu] = frame.imu
+        sensors[sightings] = frame.sightings
+        sensors[team] = frame.team_packets
         self.clock.set(now)
         command = self.engine.tick(sensors)
-        sensors[prefix + WALK_REQUEST_SENSOR] = command.pop(self._walk_key, None)
+        sensors[self._walk_sensor] = command.pop(self._walk_key, None)
         sent = self.link.send(now, self._report()) if self.link.ready(now) else None
         joint_of = self._joint_of
         targets = {joint_of[effector]: value for effector, value in command.items()}
