@@ -24,7 +24,7 @@ from taskhier.core.module import Module
 from taskhier.domains.soccer.nao.head import HEAD_CENTRE
 from taskhier.domains.soccer.nao.joints import HEAD_JOINTS
 from taskhier.domains.soccer.runswift.motors import hold
-from taskhier.domains.soccer.runswift.perception import Senses
+from taskhier.domains.soccer.runswift.perception import GameInfo, Senses
 from taskhier.domains.soccer.runswift.walk import still
 from taskhier.policies import DecisionTree
 
@@ -52,12 +52,21 @@ def situation_module(senses: Senses) -> Module:
     """``Situation``: what the player's policy would choose now, a fall counting as getting
     up; the modes exit when it changes."""
     player_labels = DecisionTree.parse(PLAYER_POLICY).compile("attrs")
+    # The label depends on three small values only: each combination is worked out once
+    # (not a throwaway PlayerState and a tree walk every tick).
+    known: dict[tuple[str, bool, bool], str] = {}
+
+    def observe(info: GameInfo, fallen: str | None) -> str:
+        key = (info.state._name_, info.penalised, fallen is not None)
+        label = known.get(key)
+        if label is None:
+            label = known[key] = player_labels(PlayerState(*key, ""))
+        return label
+
     return Module(
         "Situation",
         inputs=(senses.game, senses.fallen),
-        observe=lambda info, fallen: player_labels(
-            PlayerState(info.state._name_, info.penalised, fallen is not None, "")
-        ),
+        observe=observe,
         doc="the player's mode by its policy: getup, stand_still, ready, role or stand",
     )
 
