@@ -62,17 +62,19 @@ def body_module(walk: Module, senses: Senses) -> Module:
         m: LegChoice, b: Ball, p: PoseEstimate, attack: float, near: Obstacle
     ) -> BodyState:
         leg = m.update(b)
-        m.avoiding = b.distance > CONTEST and should_avoid(m.avoiding, near)
+        # The distance once (a hypot behind two properties), not at every test.
+        distance = b.estimate.distance
+        m.avoiding = distance > CONTEST and should_avoid(m.avoiding, near)
         if m.avoiding and near is not None:
             return BodyState("avoid", *avoid_command(near))
         goal = goal_bearing(p, attack)
-        m.circling = should_circle(m.circling, b.distance, goal)
+        m.circling = should_circle(m.circling, distance, goal)
         if m.circling:
-            return BodyState("circle", *circle_command(b.distance, b.bearing, goal))
+            return BodyState("circle", *circle_command(distance, b.estimate.bearing, goal))
         forward, left, turn = approach_command(b.feet_x, b.feet_y, leg, goal)
-        if b.distance < 0.3:
+        if distance < 0.3:
             return BodyState("align", forward, left, turn)
-        if b.distance < SLOW_NEAR:
+        if distance < SLOW_NEAR:
             return BodyState("slow", SLOW * forward, SLOW * left, SLOW * turn)
         forward, power = cruise(forward / MAX_FORWARD, turn)
         return BodyState("straight", forward, left, turn, power)

@@ -30,9 +30,10 @@ def head_track_module(ball: Module) -> Module:
     sweep = Concurrent(*motors(HEAD_JOINTS, "head"), name="sweep")
 
     def head_observe(b: Ball, now: float) -> HeadState:
-        if b.block == "lost":
+        estimate = b.estimate
+        if estimate.block == "lost":
             return HeadState(False, scan_targets(now))
-        return HeadState(True, head_targets(b.distance, b.bearing))
+        return HeadState(True, head_targets(estimate.distance, estimate.bearing))
 
     return Module(
         "HeadTrack",
