@@ -2,7 +2,8 @@
 
 Plays one seeded match (by default the nine-level rUNSWift team against itself, 2 × 60 s in
 the realistic world) in a child process that py-spy samples from outside (``--rate`` times
-a second; install it with ``pip install -e '.[profile]'``). An outside sampler sees the
+a second, pausing the child for each sample so that no stack is read half-changed; install
+it with ``pip install -e '.[profile]'``). An outside sampler sees the
 stack wherever the interpreter is, so the shares are those of the unprofiled match: cProfile
 charges its per-call cost to call-heavy code, and a sampler inside the process (a signal
 handler, a thread) only runs where the interpreter checks for them, at calls and loops, so
@@ -14,7 +15,7 @@ the step) from the robots (the engine's generated code and interpreter, the loca
 ball tracker, the rUNSWift modules, the Nao's kinematics and gait) and the match loop.
 
 Usage: python benchmarks/soccer_profile.py [--team runswift|simple] [--half-seconds 60]
-       [--seed 0] [--world realistic|benign] [--rate 200] [--top 25] [--raw FILE] [--json]
+       [--seed 0] [--world realistic|benign] [--rate 100] [--top 25] [--raw FILE] [--json]
 """
 
 from __future__ import annotations
@@ -158,7 +159,7 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--half-seconds", type=float, default=60.0)
     parser.add_argument("--seed", type=int, default=0)
     parser.add_argument("--world", choices=("realistic", "benign"), default="realistic")
-    parser.add_argument("--rate", type=int, default=200, help="samples per second")
+    parser.add_argument("--rate", type=int, default=100, help="samples per second")
     parser.add_argument("--top", type=int, default=25, help="functions to list")
     parser.add_argument(
         "--raw", metavar="FILE", help="keep py-spy's raw stacks here (input of a flame graph)"
@@ -182,7 +183,7 @@ def main(argv: list[str] | None = None) -> int:
         child += ["--team", args.team, "--half-seconds", str(args.half_seconds)]
         child += ["--seed", str(args.seed), "--world", args.world]
         command = [sampler, "record", "--rate", str(args.rate), "--format", "raw"]
-        command += ["--nonblocking", "--output", str(raw), "--", *child]
+        command += ["--output", str(raw), "--", *child]
         done = subprocess.run(command, capture_output=True, text=True, env=dict(os.environ))
         if done.returncode != 0 or not played.exists():
             sys.stderr.write(done.stdout + done.stderr)
