@@ -718,13 +718,9 @@ class Localiser:
         ):
             result: tuple[float, float, float, float, float] = memo[6]
             return result
-        key = (x, y, theta, w, mirror, pending)
-        if self.summary == "moments":
-            result = self._summary_by_moments(x, y, theta, w, mirror, pending)
-            self._summary_memo = (*key, result)
-            return result
-        result = self._summary_exact(x, y, theta, w, mirror, pending)
-        self._summary_memo = (*key, result)
+        by = self._summary_by_moments if self.summary == "moments" else self._summary_exact
+        result = by(x, y, theta, w, mirror, pending)
+        self._summary_memo = (x, y, theta, w, mirror, pending, result)
         return result
 
     def _summary_exact(

@@ -10,6 +10,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from taskhier.domains.soccer.sim.ball import (
+    _MAX_RESOLVE_PASSES,
     BALL_MASS,
     BALL_RADIUS,
     ROLLING_DECELERATION,
@@ -301,7 +302,7 @@ class _EveryCircle(Ball):
     """The ball with every post and obstacle tested by the full contact test each pass."""
 
     def _resolve(self, posts, post_r, obstacles, nets, field):  # type: ignore[no-untyped-def]
-        for _ in range(4):
+        for _ in range(_MAX_RESOLVE_PASSES):
             changed = False
             for px, py in posts:
                 changed |= self._collide_circle(px, py, post_r, 0.0, 0.0, self.post_restitution)
