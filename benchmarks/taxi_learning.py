@@ -10,9 +10,11 @@ Dietterich's rewards.
 
 Figure 5: training throughput (primitive steps per second, evaluation excluded) of flat Q and
 MAXQ-Q against the raw environment (Taxi-v4's env.step in a loop with random actions, the
-ceiling any learner's rate is measured against), median of 5 runs, the runs of the three
-interleaved, with each learner's rate as a fraction of the raw one. `--clock cpu` times
-them by the process's CPU time instead of the wall clock (steadier on a shared machine).
+ceiling any learner's rate is measured against) and against flat Q written by hand without
+the engine (`flat_q_by_hand.py`, checked to take the same actions first: the floor a learner
+on the engine can approach), median of 5 runs, the runs of the four interleaved, with each
+rate as a fraction of the raw one. `--clock cpu` times them by the process's CPU time
+instead of the wall clock (steadier on a shared machine).
 
 Usage: python benchmarks/taxi_learning.py [--seeds 10] [--quick] [--json] [--plot FILE.png]
            [--variant dry] [--contenders maxq,flat,...] [--workers 1]
@@ -33,6 +35,7 @@ from dataclasses import asdict, replace
 from typing import Any
 
 import numpy as np
+from flat_q_by_hand import rate_by_hand, same_decisions
 
 from taskhier.domains.taxi import taxi_problem
 from taskhier.domains.taxi.model import optimal_mean_return
@@ -86,6 +89,8 @@ def throughput(method: str, steps: int, clock: str = "wall") -> float:
     """Primitive steps per second of training alone (no evaluation)."""
     if method == "raw":
         return raw_rate(steps, clock)
+    if method == "hand":
+        return rate_by_hand(steps, CLOCKS[clock])
     config = RunConfig("taxi", "dry", method, steps=steps, alpha=0.5)
     learner = build_learner(config, taxi_problem("dry"), seed=0)
     now = CLOCKS[clock]
@@ -193,8 +198,11 @@ def main(argv: list[str] | None = None) -> int:
 
 
 def throughput_figure(runs: int, steps: int, clock: str = "wall") -> dict[str, Any]:
-    """Figure 5: the raw environment, flat Q and MAXQ-Q, their runs interleaved."""
-    rates: dict[str, list[float]] = {"raw": [], "flat": [], "maxq": []}
+    """Figure 5: the raw environment, flat Q by hand, flat Q and MAXQ-Q, their runs
+    interleaved (after checking that flat Q by hand takes the flat learner's actions)."""
+    if not same_decisions(steps):
+        raise SystemExit("flat Q by hand no longer takes the flat learner's actions: fix it first")
+    rates: dict[str, list[float]] = {"raw": [], "hand": [], "flat": [], "maxq": []}
     for _ in range(runs):
         for method in rates:
             rates[method].append(throughput(method, steps, clock))
@@ -212,7 +220,7 @@ def throughput_figure(runs: int, steps: int, clock: str = "wall") -> dict[str, A
 
 
 def _print_throughput(figure5: dict[str, Any], runs: int) -> None:
-    for method in ("raw", "flat", "maxq"):
+    for method in ("raw", "hand", "flat", "maxq"):
         r = figure5[method]
         print(
             f"throughput {method}: {r['median_steps_per_second']:.0f} steps/s "
