@@ -14,7 +14,7 @@ they are on the stack. The areas split the world (camera, bodies and joints, bal
 the step) from the robots (the engine's generated code and interpreter, the localiser, the
 ball tracker, the rUNSWift modules, the Nao's kinematics and gait) and the match loop.
 
-Usage: python benchmarks/soccer_profile.py [--team runswift|simple] [--half-seconds 60]
+Usage: python benchmarks/soccer_profile.py [--team runswift|simple|stand] [--half-seconds 60]
        [--seed 0] [--world realistic|benign] [--rate 100] [--top 25] [--raw FILE] [--json]
 """
 
@@ -33,7 +33,7 @@ from pathlib import Path
 from typing import Any
 
 from taskhier.domains.soccer.gamecontroller.controller import MatchRules
-from taskhier.domains.soccer.match import play_match
+from taskhier.domains.soccer.match import play_match, standing_team
 from taskhier.domains.soccer.runswift.team import RunswiftRobot
 from taskhier.domains.soccer.sim.interface import Controller
 from taskhier.domains.soccer.teams.simple import simple_team
@@ -135,7 +135,7 @@ def play(args: argparse.Namespace) -> dict[str, Any]:
     def runswift(team_number: int, attack: float, player: int) -> Controller:
         return RunswiftRobot(team_number, attack, player)
 
-    team = runswift if args.team == "runswift" else simple_team
+    team = {"runswift": runswift, "simple": simple_team, "stand": standing_team}[args.team]
     rules = MatchRules(half_seconds=args.half_seconds)
     cpu = time.process_time()
     result = play_match(team, team, rules=rules, seed=args.seed, profile=args.world)
@@ -155,7 +155,12 @@ def py_spy() -> str | None:
 
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--team", choices=("runswift", "simple"), default="runswift")
+    parser.add_argument(
+        "--team",
+        choices=("runswift", "simple", "stand"),
+        default="runswift",
+        help="the team both sides field (stand: robots that only stand, the world alone)",
+    )
     parser.add_argument("--half-seconds", type=float, default=60.0)
     parser.add_argument("--seed", type=int, default=0)
     parser.add_argument("--world", choices=("realistic", "benign"), default="realistic")
