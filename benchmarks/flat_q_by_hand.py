@@ -8,12 +8,13 @@ the terminal update and the greedy flush at a truncation. `same_decisions` runs 
 one seed and compares every action taken, so the floor is known to learn what the engine's
 learner learns before it is timed.
 
-Usage: python benchmarks/flat_q_by_hand.py [--steps 20000]   # checks, then times both
+Usage: python benchmarks/flat_q_by_hand.py [--steps 20000] [--json]   # checks, then times it
 """
 
 from __future__ import annotations
 
 import argparse
+import json
 import time
 from collections.abc import Callable
 from typing import Any
@@ -168,9 +169,15 @@ def rate_by_hand(steps: int, clock: Callable[[], float]) -> float:
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--steps", type=int, default=20_000)
+    parser.add_argument("--json", action="store_true", help="print the result as JSON")
     args = parser.parse_args()
-    print("same decisions as the engine's flat learner:", same_decisions(args.steps))
-    print(f"by hand: {rate_by_hand(args.steps, time.process_time):.0f} steps/s (CPU)")
+    same = same_decisions(args.steps)
+    by_hand = rate_by_hand(args.steps, time.process_time)
+    if args.json:
+        print(json.dumps({"same_decisions": same, "steps_per_cpu_second": by_hand}))
+    else:
+        print("same decisions as the engine's flat learner:", same)
+        print(f"by hand: {by_hand:.0f} steps/s (CPU)")
 
 
 if __name__ == "__main__":
