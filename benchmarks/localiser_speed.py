@@ -10,7 +10,7 @@ digest on the same recording computed the same bits. Run it with another tree's 
 PYTHONPATH to time that tree's localiser on the same recording (``--load``).
 
 Usage: python benchmarks/localiser_speed.py [--half-seconds 15] [--seed 0] [--rounds 3]
-       [--save FILE] [--load FILE] [--json]
+       [--save FILE] [--load FILE] [--particles N] [--json]
 """
 
 from __future__ import annotations
@@ -104,8 +104,9 @@ def record(half_seconds: float, seed: int) -> list[Event]:
     return events
 
 
-def replay(events: list[Event]) -> list[tuple[Any, ...]]:
-    """Feed the recorded calls to fresh localisers; every estimate read, in order."""
+def replay(events: list[Event], particles: int | None = None) -> list[tuple[Any, ...]]:
+    """Feed the recorded calls to fresh localisers; every estimate read, in order. With
+    ``particles``, each localiser has that many instead of the recorded count."""
     field = field_map(DEFAULT_FIELD)
     filters: dict[int, Localiser] = {}
     pending: dict[int, LazyPoseEstimate] = {}
@@ -123,7 +124,10 @@ def replay(events: list[Event]) -> list[tuple[Any, ...]]:
         elif kind == "reset":
             filters[event[1]].reset(event[2], event[3], event[4])
         else:
-            filters[event[1]] = Localiser(field, **event[2])
+            options = dict(event[2])
+            if particles is not None:
+                options["particles"] = particles
+            filters[event[1]] = Localiser(field, **options)
     return read
 
 
@@ -134,6 +138,12 @@ def main() -> None:
     parser.add_argument("--rounds", type=int, default=3)
     parser.add_argument("--save", help="write the recording to this file (pickle)")
     parser.add_argument("--load", help="replay this recording instead of playing a match")
+    parser.add_argument(
+        "--particles",
+        type=int,
+        help="replay with this many particles per localiser (what a batch of several robots' "
+        "filters in one array would cost per call; the digest then differs)",
+    )
     parser.add_argument("--json", action="store_true")
     args = parser.parse_args()
     if args.load:
@@ -149,13 +159,14 @@ def main() -> None:
     reads = 0
     for _ in range(args.rounds):
         started = time.process_time()
-        read = replay(events)
+        read = replay(events, args.particles)
         seconds.append(time.process_time() - started)
         digest = hashlib.sha256(repr(read).encode()).hexdigest()[:16]
         reads = len(read)
     counts = {kind: sum(1 for e in events if e[0] == kind) for kind in ("predict", "update")}
     out = {
         "robots": sum(1 for e in events if e[0] == "new"),
+        "particles": args.particles,
         "ticks": counts["predict"],
         "frames": counts["update"],
         "reads": reads,
