@@ -10,11 +10,11 @@ Dietterich's rewards.
 
 Figure 5: training throughput (primitive steps per second, evaluation excluded) of flat Q and
 MAXQ-Q against the raw environment (Taxi-v4's env.step in a loop with random actions, the
-ceiling any learner's rate is measured against) and against flat Q written by hand without
-the engine (`flat_q_by_hand.py`, checked to take the same actions first: the floor a learner
-on the engine can approach), median of 5 runs, the runs of the four interleaved, with each
-rate as a fraction of the raw one. `--clock cpu` times them by the process's CPU time
-instead of the wall clock (steadier on a shared machine).
+ceiling any learner's rate is measured against) and against each algorithm written by hand
+without the engine (`flat_q_by_hand.py`, `maxq_by_hand.py`, checked to learn the same first:
+the floors a learner on the engine can approach), median of 5 runs, the runs of the five
+interleaved, with each rate as a fraction of the raw one. `--clock cpu` times them by the
+process's CPU time instead of the wall clock (steadier on a shared machine).
 
 Usage: python benchmarks/taxi_learning.py [--seeds 10] [--quick] [--json] [--plot FILE.png]
            [--variant dry] [--contenders maxq,flat,...] [--workers 1]
@@ -34,8 +34,9 @@ from concurrent.futures import ProcessPoolExecutor
 from dataclasses import asdict, replace
 from typing import Any
 
+import flat_q_by_hand
+import maxq_by_hand
 import numpy as np
-from flat_q_by_hand import rate_by_hand, same_decisions
 
 from taskhier.domains.taxi import taxi_problem
 from taskhier.domains.taxi.model import optimal_mean_return
@@ -90,7 +91,9 @@ def throughput(method: str, steps: int, clock: str = "wall") -> float:
     if method == "raw":
         return raw_rate(steps, clock)
     if method == "hand":
-        return rate_by_hand(steps, CLOCKS[clock])
+        return flat_q_by_hand.rate_by_hand(steps, CLOCKS[clock])
+    if method == "maxq-hand":
+        return maxq_by_hand.rate_by_hand(steps, CLOCKS[clock])
     config = RunConfig("taxi", "dry", method, steps=steps, alpha=0.5)
     learner = build_learner(config, taxi_problem("dry"), seed=0)
     now = CLOCKS[clock]
@@ -198,11 +201,14 @@ def main(argv: list[str] | None = None) -> int:
 
 
 def throughput_figure(runs: int, steps: int, clock: str = "wall") -> dict[str, Any]:
-    """Figure 5: the raw environment, flat Q by hand, flat Q and MAXQ-Q, their runs
-    interleaved (after checking that flat Q by hand takes the flat learner's actions)."""
-    if not same_decisions(steps):
+    """Figure 5: the raw environment, flat Q and MAXQ-Q by hand, flat Q and MAXQ-Q on the
+    engine, their runs interleaved (after checking that each hand-written loop takes its
+    learner's actions, and that MAXQ-Q by hand learns the library's tables bit for bit)."""
+    if not flat_q_by_hand.same_decisions(steps):
         raise SystemExit("flat Q by hand no longer takes the flat learner's actions: fix it first")
-    rates: dict[str, list[float]] = {"raw": [], "hand": [], "flat": [], "maxq": []}
+    if not (maxq_by_hand.same_decisions(steps) and maxq_by_hand.same_values(steps)):
+        raise SystemExit("MAXQ-Q by hand no longer learns what the library learns: fix it first")
+    rates: dict[str, list[float]] = {"raw": [], "hand": [], "flat": [], "maxq-hand": [], "maxq": []}
     for _ in range(runs):
         for method in rates:
             rates[method].append(throughput(method, steps, clock))
@@ -220,7 +226,7 @@ def throughput_figure(runs: int, steps: int, clock: str = "wall") -> dict[str, A
 
 
 def _print_throughput(figure5: dict[str, Any], runs: int) -> None:
-    for method in ("raw", "hand", "flat", "maxq"):
+    for method in ("raw", "hand", "flat", "maxq-hand", "maxq"):
         r = figure5[method]
         print(
             f"throughput {method}: {r['median_steps_per_second']:.0f} steps/s "
