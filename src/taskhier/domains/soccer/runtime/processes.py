@@ -51,6 +51,7 @@ from taskhier.domains.soccer.runtime.gamecontroller_process import (
     LOOPBACK,
     RemoteGameController,
 )
+from taskhier.domains.soccer.runtime.sending import whole_messages
 from taskhier.domains.soccer.runtime.wire import (
     belief_from_bytes,
     belief_to_bytes,
@@ -206,8 +207,9 @@ def robot_process(
 
 def _final_reports(router: zmq.Socket[bytes], live: set[str]) -> dict[str, dict[str, int]]:
     """Stop the robot processes still playing; what each received over UDP."""
-    for name in sorted(live):
-        router.send_multipart([name.encode(), STOP])
+    with whole_messages():
+        for name in sorted(live):
+            router.send_multipart([name.encode(), STOP])
     received: dict[str, dict[str, int]] = {}
     deadline = time.monotonic() + REPORT_TIMEOUT
     while len(received) < len(live) and (left := deadline - time.monotonic()) > 0:
@@ -317,8 +319,9 @@ def play_match_processes(
         def decide(world: World, frames: Mapping[str, SensorFrame]) -> dict[str, JointCommand]:
             if realtime:
                 time.sleep(max(0.0, started + world.time - time.monotonic()))
-            for name in sorted(live):
-                router.send_multipart([name.encode(), frame_to_bytes(frames[name])])
+            with whole_messages():
+                for name in sorted(live):
+                    router.send_multipart([name.encode(), frame_to_bytes(frames[name])])
             commands: dict[str, JointCommand] = {}
             until = time.monotonic() + stall_timeout
             while len(commands) < len(live):
@@ -386,7 +389,8 @@ def _introduce_teammates(
             for other in world.robots.values()
             if other.team == robot.team and other.name != name and other.name in live
         }
-        router.send_multipart([name.encode(), PEERS, json.dumps(peers).encode()])
+        with whole_messages():
+            router.send_multipart([name.encode(), PEERS, json.dumps(peers).encode()])
 
 
 def _factory(team: str | TeamFactory) -> TeamFactory:
