@@ -17,9 +17,9 @@ import argparse
 import json
 import time
 from collections.abc import Callable
-from typing import Any
 
 import numpy as np
+from by_hand import rate, same_actions, train_noting
 
 from taskhier.core.actions import Primitive
 from taskhier.domains.taxi import taxi_problem
@@ -137,33 +137,18 @@ def run_by_hand(steps: int, seed: int = 0, taken: list[int] | None = None) -> in
 def run_engine(steps: int, seed: int = 0, taken: list[int] | None = None) -> int:
     """The engine's flat learner on the same configuration; its actions go to ``taken``."""
     learner = build_learner(CONFIG, taxi_problem(CONFIG.variant), seed=seed)
-    if taken is not None:
-        env_step = learner.env.step
-
-        def noted(action: int) -> Any:
-            taken.append(action)
-            return env_step(action)
-
-        learner.env.step = noted  # type: ignore[method-assign]
-    while learner.steps < steps:
-        learner.run_episode()
+    train_noting(learner, steps, taken)
     return learner.steps
 
 
 def same_decisions(steps: int, seed: int = 0) -> bool:
     """Whether the hand-written loop and the engine's flat learner take the same actions."""
-    by_hand: list[int] = []
-    by_engine: list[int] = []
-    run_by_hand(steps, seed, by_hand)
-    run_engine(steps, seed, by_engine)
-    return by_hand == by_engine
+    return same_actions(run_by_hand, run_engine, steps, seed)
 
 
 def rate_by_hand(steps: int, clock: Callable[[], float]) -> float:
     """Primitive steps per second of the hand-written loop."""
-    started = clock()
-    done = run_by_hand(steps)
-    return done / (clock() - started)
+    return rate(run_by_hand, steps, clock)
 
 
 def main() -> None:

@@ -39,6 +39,7 @@ from collections.abc import Callable
 from typing import Any
 
 import numpy as np
+from by_hand import rate, same_actions, train_noting
 
 from taskhier.core.actions import Invoke, Primitive
 from taskhier.domains.taxi import taxi_problem
@@ -343,26 +344,13 @@ def _engine(steps: int, seed: int, taken: list[int] | None) -> HierarchicalLearn
     """The library's learner, trained as `run_engine` trains it."""
     learner = build_learner(CONFIG, taxi_problem(CONFIG.variant, CONFIG.abstraction), seed=seed)
     assert isinstance(learner, HierarchicalLearner)
-    if taken is not None:
-        env_step = learner.env.step
-
-        def noted(action: int) -> Any:
-            taken.append(action)
-            return env_step(action)
-
-        learner.env.step = noted  # type: ignore[method-assign]
-    while learner.steps < steps:
-        learner.run_episode()
+    train_noting(learner, steps, taken)
     return learner
 
 
 def same_decisions(steps: int, seed: int = 0) -> bool:
     """Whether the hand-written loops and the library's MAXQ-Q learner take the same actions."""
-    by_hand: list[int] = []
-    by_engine: list[int] = []
-    run_by_hand(steps, seed, by_hand)
-    run_engine(steps, seed, by_engine)
-    return by_hand == by_engine
+    return same_actions(run_by_hand, run_engine, steps, seed)
 
 
 def same_values(steps: int, seed: int = 0) -> bool:
@@ -415,9 +403,7 @@ def _library_keys(tables: dict[str, list[Any]]) -> tuple[dict[Any, Any], dict[An
 
 def rate_by_hand(steps: int, clock: Callable[[], float]) -> float:
     """Primitive steps per second of the hand-written loops."""
-    started = clock()
-    done = run_by_hand(steps)
-    return done / (clock() - started)
+    return rate(run_by_hand, steps, clock)
 
 
 def main() -> None:
