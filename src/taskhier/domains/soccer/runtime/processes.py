@@ -382,14 +382,14 @@ def _introduce_teammates(
     router: zmq.Socket[bytes], world: World, live: set[str], ports: Mapping[str, int]
 ) -> None:
     """Send each live robot process its live teammates' team-radio ports (player → port)."""
-    for name in sorted(live):
-        robot = world.robots[name]
-        peers = {
-            other.player: ports[other.name]
-            for other in world.robots.values()
-            if other.team == robot.team and other.name != name and other.name in live
-        }
-        with whole_messages():
+    with whole_messages():
+        for name in sorted(live):
+            robot = world.robots[name]
+            peers = {
+                other.player: ports[other.name]
+                for other in world.robots.values()
+                if other.team == robot.team and other.name != name and other.name in live
+            }
             router.send_multipart([name.encode(), PEERS, json.dumps(peers).encode()])
 
 
